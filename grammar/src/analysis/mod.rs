@@ -1,0 +1,214 @@
+//! Static analysis of a resolved [`Grammar`]: the checks of `chauffeur check`.
+//!
+//! Errors (the grammar is refused):
+//! - [`Code::CommandFreeCycle`], SPEC §1.2's main requirement: the generator's state update
+//!   expands the leftmost non-command nonterminal until a command is leftmost, so it terminates
+//!   only if no expansion can come back to the same nonterminal without a command in between —
+//!   right recursion behind terminals (`A -> 'x' A`), left recursion (`A -> A 'x'`), and cycles
+//!   through nullable non-commands (`A -> B A`, `B ->`). Each is reported once per strongly
+//!   connected set of nonterminals, with one cycle spelled out hop by hop.
+//!
+//! Warnings: unreachable nonterminals, unproductive nonterminals, commands that can never be
+//! accepted, duplicate productions.
+//!
+//! This module never generates and never changes the grammar; it only reads it.
+//!
+//! ```
+//! let report = chauffeur_grammar::check_text("g.cfg", "%commands Go\nS -> 'x' S | Go\nGo ->\n");
+//! let codes: Vec<_> = report.diagnostics().iter().map(|d| d.code().as_str()).collect();
+//! assert_eq!(codes, ["G020"]);
+//! ```
+
+mod cycles;
+
+use crate::diagnostic::{Code, Diagnostic, Label};
+use crate::ir::{Grammar, NonterminalId, ProductionId, Symbol};
+use rustc_hash::FxHashMap;
+
+/// Runs every check; returns errors and warnings in file order within each kind.
+pub(crate) fn analyze(grammar: &Grammar) -> Vec<Diagnostic> {
+    let mut diagnostics = cycles::command_free_cycles(grammar);
+    let productive = productive(grammar);
+    let reachable = reachable(grammar);
+    for (idx, data) in grammar.nonterminals.iter().enumerate() {
+        if !data.command && !reachable[idx] && !data.productions.is_empty() {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::Unreachable,
+                    format!(
+                        "nonterminal `{}` is unreachable from the start symbol `{}`",
+                        data.name,
+                        grammar.nonterminal_name(grammar.start)
+                    ),
+                    Label::new(data.span, "never used from the start"),
+                )
+                .with_help("use it on a right-hand side reachable from the start, or remove it"),
+            );
+        }
+    }
+    for (idx, data) in grammar.nonterminals.iter().enumerate() {
+        if !productive[idx] && !data.productions.is_empty() {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::Unproductive,
+                    format!(
+                        "nonterminal `{}` can never derive a string of terminals",
+                        data.name
+                    ),
+                    Label::new(data.span, "every production recurses or uses such a symbol"),
+                )
+                .with_help(
+                    "give it a production that ends, e.g. one without the recursive symbol",
+                ),
+            );
+        }
+    }
+    let acceptable = leftmost_reachable(grammar, &productive);
+    for &command in &grammar.commands {
+        if !acceptable[command.as_usize()] {
+            let data = &grammar.nonterminals[command.as_usize()];
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::CommandNeverAccepted,
+                    format!("command `{}` can never be accepted", data.name),
+                    Label::new(data.span, "defined here"),
+                )
+                .with_note("a command is accepted only where it can become the leftmost nonterminal of a sentential form, after symbols that can finish")
+                .with_help(format!(
+                    "use `{}` on a right-hand side reachable from the start, after symbols that can derive terminals",
+                    data.name
+                )),
+            );
+        }
+    }
+    diagnostics.extend(duplicate_productions(grammar));
+    diagnostics
+}
+
+/// Which nonterminals derive some terminal string (commands counted as ordinary
+/// nonterminals): the usual least fixed point.
+pub(crate) fn productive(grammar: &Grammar) -> Vec<bool> {
+    fixed_point(grammar, |_| true)
+}
+
+/// Which non-command nonterminals derive a terminal string without ever expanding a command:
+/// the nonterminals the state update can expand away completely.
+pub(crate) fn command_free_productive(grammar: &Grammar) -> Vec<bool> {
+    fixed_point(grammar, |id| !grammar.is_command(id))
+}
+
+fn fixed_point(grammar: &Grammar, allowed: impl Fn(NonterminalId) -> bool) -> Vec<bool> {
+    let mut done = vec![false; grammar.n_nonterminals()];
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for production in grammar.productions() {
+            let lhs = production.lhs().as_usize();
+            if done[lhs] || !allowed(production.lhs()) {
+                continue;
+            }
+            let all = production.rhs().iter().all(|symbol| match symbol {
+                Symbol::Terminal(_) => true,
+                Symbol::Nonterminal(n) => done[n.as_usize()],
+            });
+            if all {
+                done[lhs] = true;
+                changed = true;
+            }
+        }
+    }
+    done
+}
+
+/// For every nonterminal reachable from the start, the production and position through which
+/// it was first reached (breadth first), so paths from the start can be spelled out.
+pub(crate) fn reach_tree(grammar: &Grammar) -> Vec<Option<(ProductionId, usize)>> {
+    let n = grammar.n_nonterminals();
+    let mut via = vec![None; n];
+    let mut seen = vec![false; n];
+    let mut queue = std::collections::VecDeque::new();
+    seen[grammar.start.as_usize()] = true;
+    queue.push_back(grammar.start);
+    while let Some(lhs) = queue.pop_front() {
+        for &production_id in grammar.productions_of(lhs) {
+            for (position, symbol) in grammar.production(production_id).rhs().iter().enumerate() {
+                if let Symbol::Nonterminal(n) = *symbol {
+                    if !seen[n.as_usize()] {
+                        seen[n.as_usize()] = true;
+                        via[n.as_usize()] = Some((production_id, position));
+                        queue.push_back(n);
+                    }
+                }
+            }
+        }
+    }
+    via
+}
+
+fn reachable(grammar: &Grammar) -> Vec<bool> {
+    let via = reach_tree(grammar);
+    (0..grammar.n_nonterminals())
+        .map(|idx| idx == grammar.start.as_usize() || via[idx].is_some())
+        .collect()
+}
+
+/// Nonterminals that can become the leftmost nonterminal of a sentential form derived from
+/// the start: a command is accepted in some state exactly when it is one of these.
+fn leftmost_reachable(grammar: &Grammar, productive: &[bool]) -> Vec<bool> {
+    let mut seen = vec![false; grammar.n_nonterminals()];
+    let mut stack = vec![grammar.start];
+    seen[grammar.start.as_usize()] = true;
+    while let Some(lhs) = stack.pop() {
+        for &production_id in grammar.productions_of(lhs) {
+            for symbol in grammar.production(production_id).rhs() {
+                match *symbol {
+                    Symbol::Terminal(_) => {}
+                    Symbol::Nonterminal(n) => {
+                        if !seen[n.as_usize()] {
+                            seen[n.as_usize()] = true;
+                            stack.push(n);
+                        }
+                        if !productive[n.as_usize()] {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    seen
+}
+
+fn duplicate_productions(grammar: &Grammar) -> Vec<Diagnostic> {
+    let mut first: FxHashMap<(NonterminalId, &[Symbol]), ProductionId> = FxHashMap::default();
+    let mut diagnostics = Vec::new();
+    for (idx, production) in grammar.productions().iter().enumerate() {
+        let id = ProductionId::new(idx);
+        match first.get(&(production.lhs(), production.rhs())) {
+            Some(&earlier) => {
+                let rhs: Vec<String> = production
+                    .rhs()
+                    .iter()
+                    .map(|&s| grammar.symbol_text(s))
+                    .collect();
+                diagnostics.push(
+                    Diagnostic::new(
+                        Code::DuplicateProduction,
+                        format!(
+                            "duplicate production `{} -> {}`",
+                            grammar.nonterminal_name(production.lhs()),
+                            rhs.join(" ")
+                        ),
+                        Label::new(production.span(), "written again here"),
+                    )
+                    .with_secondary(Label::new(grammar.production(earlier).span(), "first written here"))
+                    .with_help("remove one of them: a duplicate adds no sentence, only ambiguity"),
+                );
+            }
+            None => {
+                first.insert((production.lhs(), production.rhs()), id);
+            }
+        }
+    }
+    diagnostics
+}
