@@ -1,1 +1,160 @@
-fn main() {}
+//! `chauffeur`: the command-line program. Glue only: arguments are parsed here, resolved into
+//! settings, and the work is done by the library crates.
+//!
+//! Exit codes: 0 success; 1 the input has errors (a grammar that does not check, a generator
+//! bound exceeded); 2 usage errors (bad flags), as clap reports them.
+
+mod check;
+mod generate;
+mod output;
+mod states;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "chauffeur",
+    version,
+    about = "Grammar-driven motion control of a robot driver"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check grammar files: syntax, names, the main requirement, and warnings.
+    ///
+    /// Exit 0 when every file is clean (warnings allowed), 1 when any has errors, 2 on usage
+    /// errors.
+    Check {
+        /// Grammar files (`.cfg`).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Human)]
+        format: Format,
+    },
+    /// Turn commands into terminals: one JSON object per command, then one at end of input.
+    ///
+    /// Without --commands, reads one command per line from standard input and answers each
+    /// line at once, so it can sit in a live pipe. Blank lines and lines starting with `#` are
+    /// skipped.
+    Generate {
+        /// The grammar file.
+        file: PathBuf,
+        /// Seed of the random choice policy.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// When terminals are emitted.
+        #[arg(long, value_enum, default_value_t = ModeArg::Eager)]
+        mode: ModeArg,
+        /// How to choose between triples.
+        #[arg(long, value_enum, default_value_t = PolicyArg::Random)]
+        policy: PolicyArg,
+        /// The commands, separated by spaces (instead of standard input).
+        #[arg(long)]
+        commands: Option<String>,
+        #[command(flatten)]
+        limits: Limits,
+    },
+    /// Explore the reachable state graph (bounded) and count states and transitions.
+    States {
+        /// The grammar file.
+        file: PathBuf,
+        /// Stop after this many states.
+        #[arg(long, default_value_t = 10_000)]
+        max: usize,
+        /// Print the graph in Graphviz dot syntax (the counts then go to standard error).
+        #[arg(long)]
+        dot: bool,
+        /// When terminals are emitted (decides the edge labels and the states).
+        #[arg(long, value_enum, default_value_t = ModeArg::Eager)]
+        mode: ModeArg,
+        #[command(flatten)]
+        limits: Limits,
+    },
+}
+
+/// Bounds on the generator.
+#[derive(clap::Args)]
+struct Limits {
+    /// Most sentential forms one state may hold.
+    #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().max_forms)]
+    max_forms: usize,
+    /// Most forms one state update may expand.
+    #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().max_steps)]
+    max_steps: usize,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Human,
+    Json,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeArg {
+    Eager,
+    Paper,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PolicyArg {
+    Random,
+    First,
+}
+
+impl ModeArg {
+    fn config(self, limits: &Limits) -> chauffeur_grammar::generator::Config {
+        use chauffeur_grammar::generator::{Config, Mode};
+        Config {
+            mode: match self {
+                ModeArg::Eager => Mode::Eager,
+                ModeArg::Paper => Mode::Paper,
+            },
+            max_forms: limits.max_forms,
+            max_steps: limits.max_steps,
+            ..Config::default()
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check { files, format } => check::run(&files, matches!(format, Format::Json)),
+        Command::Generate {
+            file,
+            seed,
+            mode,
+            policy,
+            commands,
+            limits,
+        } => generate::run(generate::Settings {
+            file,
+            seed,
+            config: mode.config(&limits),
+            first_policy: matches!(policy, PolicyArg::First),
+            commands,
+        }),
+        Command::States {
+            file,
+            max,
+            dot,
+            mode,
+            limits,
+        } => states::run(&file, max, dot, mode.config(&limits)),
+    };
+    match result {
+        Ok(code) => code,
+        Err(output::Failure::BrokenPipe) => ExitCode::SUCCESS,
+        Err(output::Failure::Message(message)) => {
+            eprintln!("chauffeur: error: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -107,8 +107,15 @@ impl Label {
 }
 
 /// One finding about a grammar file.
+///
+/// Boxed inside, so a `Result<_, Diagnostic>` stays one pointer wide.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
+    inner: Box<Inner>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct Inner {
     code: Code,
     message: String,
     primary: Label,
@@ -121,104 +128,114 @@ impl Diagnostic {
     /// A diagnostic of kind `code` at `primary` (its span and label).
     pub fn new(code: Code, message: impl Into<String>, primary: Label) -> Diagnostic {
         Diagnostic {
-            code,
-            message: message.into(),
-            primary,
-            secondary: Vec::new(),
-            notes: Vec::new(),
-            help: None,
+            inner: Box::new(Inner {
+                code,
+                message: message.into(),
+                primary,
+                secondary: Vec::new(),
+                notes: Vec::new(),
+                help: None,
+            }),
         }
     }
 
     /// Adds a secondary label.
     pub fn with_secondary(mut self, label: Label) -> Diagnostic {
-        self.secondary.push(label);
+        self.inner.secondary.push(label);
         self
     }
 
     /// Adds a note line.
     pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
-        self.notes.push(note.into());
+        self.inner.notes.push(note.into());
         self
     }
 
     /// Sets the `help:` line: what to do about it.
     pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
-        self.help = Some(help.into());
+        self.inner.help = Some(help.into());
         self
     }
 
     /// The kind.
     pub fn code(&self) -> Code {
-        self.code
+        self.inner.code
     }
 
     /// Error or warning (fixed by the code).
     pub fn severity(&self) -> Severity {
-        self.code.severity()
+        self.inner.code.severity()
     }
 
     /// The one-line message, without position or code.
     pub fn message(&self) -> &str {
-        &self.message
+        &self.inner.message
     }
 
     /// The span the diagnostic is about.
     pub fn span(&self) -> Span {
-        self.primary.span
+        self.inner.primary.span
     }
 
     /// Secondary labels.
     pub fn secondary(&self) -> &[Label] {
-        &self.secondary
+        &self.inner.secondary
     }
 
     /// Notes.
     pub fn notes(&self) -> &[String] {
-        &self.notes
+        &self.inner.notes
     }
 
     /// The help line, if any.
     pub fn help(&self) -> Option<&str> {
-        self.help.as_deref()
+        self.inner.help.as_deref()
     }
 
     /// The first line: `file:line:col: severity: message [code]`.
     pub fn header(&self, file: &SourceFile) -> String {
-        let (line, col) = file.line_col(self.primary.span.start as usize);
+        let (line, col) = file.line_col(self.inner.primary.span.start as usize);
         format!(
             "{}:{}:{}: {}: {} [{}]",
             file.path(),
             line,
             col,
             self.severity().as_str(),
-            self.message,
-            self.code
+            self.inner.message,
+            self.inner.code
         )
     }
 
     /// The header line followed by the source snippet, labels, notes and help.
     pub fn render(&self, file: &SourceFile) -> String {
         let mut out = self.header(file);
+        if file.text().is_empty() {
+            // Nothing to draw (an unreadable or empty file): the notes and help alone.
+            for note in &self.inner.notes {
+                out.push_str(&format!("\n  = {note}"));
+            }
+            if let Some(help) = &self.inner.help {
+                out.push_str(&format!("\n  = help: {help}"));
+            }
+            return out;
+        }
         out.push('\n');
         let severity = match self.severity() {
             Severity::Error => cs::Severity::Error,
             Severity::Warning => cs::Severity::Warning,
         };
-        let mut labels = vec![cs::Label::primary((), self.primary.span.range())
-            .with_message(self.primary.message.clone())];
-        labels.extend(
-            self.secondary
-                .iter()
-                .map(|label| cs::Label::secondary((), label.span.range()).with_message(&label.message)),
-        );
-        let mut notes = self.notes.clone();
-        if let Some(help) = &self.help {
+        let mut labels = vec![cs::Label::primary((), self.inner.primary.span.range())
+            .with_message(self.inner.primary.message.clone())];
+        labels.extend(self.inner.secondary.iter().map(|label| {
+            cs::Label::secondary((), label.span.range()).with_message(&label.message)
+        }));
+        let mut notes = self.inner.notes.clone();
+        if let Some(help) = &self.inner.help {
             notes.push(format!("help: {help}"));
         }
         let diagnostic = cs::Diagnostic::new(severity)
-            .with_code(self.code.as_str())
-            .with_message(&self.message)
+            .with_code(self.inner.code.as_str())
+            .with_message(&self.inner.message)
             .with_labels(labels)
             .with_notes(notes);
         let simple = SimpleFile::new(file.path(), file.text());
@@ -229,7 +246,7 @@ impl Diagnostic {
             // codespan starts with its own `error[G010]: message` line; ours (the SPEC's
             // `file:line:col:` form) replaces it, so the message is not said twice.
             if let Some((_, snippet)) = drawn.split_once('\n') {
-                out.push_str(snippet);
+                out.push_str(snippet.trim_end());
             }
         }
         out
@@ -249,18 +266,18 @@ impl Diagnostic {
             value["message"] = serde_json::Value::from(label.message.clone());
             value
         };
-        let (line, column) = file.line_col(self.primary.span.start as usize);
+        let (line, column) = file.line_col(self.inner.primary.span.start as usize);
         serde_json::json!({
             "file": file.path(),
             "line": line,
             "column": column,
             "severity": self.severity().as_str(),
-            "code": self.code.as_str(),
-            "message": self.message,
-            "primary": label(&self.primary),
-            "secondary": self.secondary.iter().map(label).collect::<Vec<_>>(),
-            "notes": self.notes,
-            "help": self.help,
+            "code": self.inner.code.as_str(),
+            "message": self.inner.message,
+            "primary": label(&self.inner.primary),
+            "secondary": self.inner.secondary.iter().map(label).collect::<Vec<_>>(),
+            "notes": self.inner.notes,
+            "help": self.inner.help,
         })
     }
 }

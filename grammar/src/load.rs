@@ -49,7 +49,7 @@ impl Report {
             .iter()
             .map(|d| d.render(&self.file))
             .collect::<Vec<_>>()
-            .join("\n")
+            .join("\n\n")
     }
 
     /// The grammar and its warnings, or the error with every diagnostic.
@@ -124,7 +124,7 @@ impl LoadError {
                 .iter()
                 .map(|d| d.render(file))
                 .collect::<Vec<_>>()
-                .join("\n"),
+                .join("\n\n"),
         }
     }
 }

@@ -57,9 +57,7 @@ pub(crate) fn analyze(grammar: &Grammar) -> Vec<Diagnostic> {
                     ),
                     Label::new(data.span, "every production recurses or uses such a symbol"),
                 )
-                .with_help(
-                    "give it a production that ends, e.g. one without the recursive symbol",
-                ),
+                .with_help("give it a production that ends, e.g. one without the recursive symbol"),
             );
         }
     }
@@ -201,7 +199,10 @@ fn duplicate_productions(grammar: &Grammar) -> Vec<Diagnostic> {
                         ),
                         Label::new(production.span(), "written again here"),
                     )
-                    .with_secondary(Label::new(grammar.production(earlier).span(), "first written here"))
+                    .with_secondary(Label::new(
+                        grammar.production(earlier).span(),
+                        "first written here",
+                    ))
                     .with_help("remove one of them: a duplicate adds no sentence, only ambiguity"),
                 );
             }

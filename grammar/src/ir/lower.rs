@@ -1,6 +1,8 @@
 //! From the parse tree to [`Grammar`]: name resolution and the checks that need only names.
 
-use super::{Grammar, NonterminalData, NonterminalId, Production, ProductionId, Symbol, TerminalId};
+use super::{
+    Grammar, NonterminalData, NonterminalId, Production, ProductionId, Symbol, TerminalId,
+};
 use crate::diagnostic::{Code, Diagnostic, Label};
 use crate::source::{SourceFile, Span};
 use crate::syntax::ast::{GrammarFile, Ident, Item, SymbolAst};
@@ -178,7 +180,10 @@ pub(crate) fn lower(source: &SourceFile, file: &GrammarFile) -> (Option<Grammar>
                         format!("the start symbol `{}` has no production", ident.name),
                         Label::new(ident.span, "named by `%start`"),
                     )
-                    .with_help(format!("add `{} -> ...` or name another start symbol", ident.name)),
+                    .with_help(format!(
+                        "add `{} -> ...` or name another start symbol",
+                        ident.name
+                    )),
                 );
                 None
             }

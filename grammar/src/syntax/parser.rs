@@ -151,7 +151,10 @@ fn unterminated(span: Span) -> Diagnostic {
     Diagnostic::new(
         Code::UnterminatedTerminal,
         "unterminated terminal string",
-        Label::new(Span::new(span.start as usize, span.start as usize + 1), "opened here"),
+        Label::new(
+            Span::new(span.start as usize, span.start as usize + 1),
+            "opened here",
+        ),
     )
     .with_help("close the terminal with the same quote on the same line, e.g. 'LWL'")
 }
@@ -289,7 +292,10 @@ fn parse_production(tokens: &[Spanned], line_end: usize) -> Result<ProductionLin
         other => {
             let (span, found) = match other {
                 Some(token) => (token.span, describe(&token.token)),
-                None => (Span::new(line_end, line_end), "the end of the line".to_string()),
+                None => (
+                    Span::new(line_end, line_end),
+                    "the end of the line".to_string(),
+                ),
             };
             return Err(Diagnostic::new(
                 Code::ExpectedArrow,

@@ -1,0 +1,292 @@
+//! The generator proper: one grammar, one current state, one policy.
+
+use super::cache::{Cache, CacheStats, StateId, Terminals};
+use super::error::GenerateError;
+use super::policy::{Choice, ChoicePolicy};
+use crate::ir::{Grammar, NonterminalId, TerminalId};
+use std::sync::Arc;
+
+/// When terminals are emitted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Mode {
+    /// Also emit, right after each reaction, the longest terminal prefix that every
+    /// continuation of the new state shares: no lag.
+    #[default]
+    Eager,
+    /// Exactly as published: terminals written after a command are emitted as part of the T
+    /// of the *next* command (the one-command lag).
+    Paper,
+}
+
+impl Mode {
+    /// `"eager"` or `"paper"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Eager => "eager",
+            Mode::Paper => "paper",
+        }
+    }
+}
+
+/// Options of a [`Generator`].
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// When terminals are emitted.
+    pub mode: Mode,
+    /// Most sentential forms one state may hold; more is a [`GenerateError`].
+    pub max_forms: usize,
+    /// Most forms one state update may expand; more is a [`GenerateError`].
+    pub max_steps: usize,
+    /// Above about this many bytes the state cache is cleared (between two commands, keeping
+    /// the current state), so memory stays bounded on grammars with unboundedly many states.
+    pub cache_limit_bytes: usize,
+}
+
+impl Default for Config {
+    fn default() -> Config {
+        Config {
+            mode: Mode::Eager,
+            max_forms: 100_000,
+            max_steps: 1_000_000,
+            cache_limit_bytes: 64 << 20,
+        }
+    }
+}
+
+/// Why a command was ignored. Ignoring never changes the state.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum IgnoreReason {
+    /// The name is not a declared command of the grammar.
+    UnknownCommand,
+    /// A declared command, but no triple of the current state has it; `valid` lists the
+    /// commands that would be accepted now, in `%commands` order.
+    NotValidNow {
+        /// The commands valid in the current state.
+        valid: Vec<NonterminalId>,
+    },
+}
+
+impl IgnoreReason {
+    /// `"unknown command"` or `"not valid now"`, as in transcripts.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            IgnoreReason::UnknownCommand => "unknown command",
+            IgnoreReason::NotValidNow { .. } => "not valid now",
+        }
+    }
+}
+
+/// What the generator did with one command.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Reaction {
+    ignored: Option<IgnoreReason>,
+    terminals: Terminals,
+    forced: Terminals,
+}
+
+impl Reaction {
+    fn ignored(reason: IgnoreReason) -> Reaction {
+        Reaction {
+            ignored: Some(reason),
+            terminals: Arc::from([]),
+            forced: Arc::from([]),
+        }
+    }
+
+    /// Whether the command was accepted.
+    pub fn is_accepted(&self) -> bool {
+        self.ignored.is_none()
+    }
+
+    /// Why it was ignored, if it was.
+    pub fn reason(&self) -> Option<&IgnoreReason> {
+        self.ignored.as_ref()
+    }
+
+    /// The chosen triple's T: the terminals that come *before* the command.
+    pub fn terminals(&self) -> &[TerminalId] {
+        &self.terminals
+    }
+
+    /// Eager mode only: the terminals forced right *after* the command (empty in paper mode).
+    pub fn forced(&self) -> &[TerminalId] {
+        &self.forced
+    }
+
+    /// Everything emitted, in order: [`terminals`](Self::terminals) then
+    /// [`forced`](Self::forced).
+    pub fn emitted(&self) -> impl Iterator<Item = TerminalId> + '_ {
+        self.terminals.iter().chain(self.forced.iter()).copied()
+    }
+}
+
+/// What the generator emitted at end of input.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ending {
+    /// Whether the current state can finish without another command.
+    pub complete: bool,
+    /// The chosen finishing terminals (empty when not complete).
+    pub emitted: Vec<TerminalId>,
+}
+
+/// SPEC §1.2's generator: a state of (T, C, N) triples, reacting to one command at a time.
+///
+/// States are interned in a cache the generator owns, so a state seen before costs a lookup.
+/// The generator borrows its grammar, which is checked (so every update terminates); the
+/// [`Config`] bounds still stop a hostile grammar whose states explode.
+pub struct Generator<'g, P> {
+    grammar: &'g Grammar,
+    config: Config,
+    policy: P,
+    cache: Cache,
+    current: StateId,
+}
+
+impl<'g, P: ChoicePolicy> Generator<'g, P> {
+    /// A generator in the state after start (the update of `[S]`).
+    pub fn new(grammar: &'g Grammar, config: Config, policy: P) -> Result<Self, GenerateError> {
+        let mut cache = Cache::new(grammar, &config);
+        let current = cache.initial(grammar)?;
+        Ok(Generator {
+            grammar,
+            config,
+            policy,
+            cache,
+            current,
+        })
+    }
+
+    /// The grammar.
+    pub fn grammar(&self) -> &'g Grammar {
+        self.grammar
+    }
+
+    /// The options.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// The policy, e.g. to feed it sensor data between commands.
+    pub fn policy_mut(&mut self) -> &mut P {
+        &mut self.policy
+    }
+
+    /// Figures about the state cache.
+    pub fn cache_stats(&self) -> CacheStats {
+        self.cache.stats()
+    }
+
+    /// Number of sentential forms in the current state.
+    pub fn n_forms(&self) -> usize {
+        self.cache.n_forms(self.current)
+    }
+
+    /// Terminal names, for printing.
+    pub fn names(&self, terminals: &[TerminalId]) -> Vec<&'g str> {
+        terminals
+            .iter()
+            .map(|&t| self.grammar.terminal_name(t))
+            .collect()
+    }
+
+    /// The commands the current state accepts, in `%commands` order.
+    pub fn valid_commands(&mut self) -> Vec<NonterminalId> {
+        let table = self.cache.table(self.grammar, self.current);
+        table.commands.iter().map(|e| e.command).collect()
+    }
+
+    /// Reacts to a command given by name; unknown names are ignored with a reason.
+    pub fn react_named(&mut self, name: &str) -> Result<Reaction, GenerateError> {
+        match self.grammar.command(name) {
+            Some(command) => self.react(command),
+            None => Ok(Reaction::ignored(IgnoreReason::UnknownCommand)),
+        }
+    }
+
+    /// Reacts to a command: chooses one of the current state's triples for it, emits its T
+    /// (and in eager mode the forced prefix after it), and moves to the update of its N.
+    ///
+    /// A command with no triple now is ignored with a reason and changes nothing.
+    pub fn react(&mut self, command: NonterminalId) -> Result<Reaction, GenerateError> {
+        if command.as_usize() >= self.grammar.n_nonterminals() || !self.grammar.is_command(command)
+        {
+            return Ok(Reaction::ignored(IgnoreReason::UnknownCommand));
+        }
+        if self.cache.approx_bytes() > self.config.cache_limit_bytes {
+            self.current = self.cache.clear_keeping(self.grammar, self.current);
+        }
+        let grammar = self.grammar;
+        let table = self.cache.table(grammar, self.current);
+        let Some(entry_idx) = table.entry(command) else {
+            let valid = table.commands.iter().map(|e| e.command).collect();
+            return Ok(Reaction::ignored(IgnoreReason::NotValidNow { valid }));
+        };
+        let options = &table.commands[entry_idx].options;
+        let option_idx = if options.len() == 1 {
+            0
+        } else {
+            let choice = Choice {
+                grammar,
+                command: Some(command),
+                options,
+            };
+            let chosen = self.policy.choose(&choice);
+            if chosen >= options.len() {
+                return Err(GenerateError::bad_choice(chosen, options.len()));
+            }
+            chosen
+        };
+        let terminals = options[option_idx].clone();
+        let next = self
+            .cache
+            .next(grammar, self.current, entry_idx, option_idx)?;
+        let forced = match self.config.mode {
+            Mode::Paper => {
+                self.current = next;
+                Arc::from([])
+            }
+            Mode::Eager => {
+                let (prefix, stripped) = self.cache.eager(next);
+                self.current = stripped;
+                prefix
+            }
+        };
+        Ok(Reaction {
+            ignored: None,
+            terminals,
+            forced,
+        })
+    }
+
+    /// End of input: if the current state can finish without another command, chooses one
+    /// finishing terminal string and emits it. The state is left as it was.
+    pub fn finish(&mut self) -> Result<Ending, GenerateError> {
+        let grammar = self.grammar;
+        let table = self.cache.table(grammar, self.current);
+        let finishes = &table.finishes;
+        if finishes.is_empty() {
+            return Ok(Ending {
+                complete: false,
+                emitted: Vec::new(),
+            });
+        }
+        let idx = if finishes.len() == 1 {
+            0
+        } else {
+            let choice = Choice {
+                grammar,
+                command: None,
+                options: finishes,
+            };
+            let chosen = self.policy.choose(&choice);
+            if chosen >= finishes.len() {
+                return Err(GenerateError::bad_choice(chosen, finishes.len()));
+            }
+            chosen
+        };
+        Ok(Ending {
+            complete: true,
+            emitted: finishes[idx].to_vec(),
+        })
+    }
+}
