@@ -46,8 +46,10 @@ pub(crate) fn analyze(grammar: &Grammar) -> Vec<Diagnostic> {
             );
         }
     }
+    // Behind a command-free cycle, productivity says nothing new: the cycle is the problem.
+    let cycles_found = !diagnostics.is_empty();
     for (idx, data) in grammar.nonterminals.iter().enumerate() {
-        if !productive[idx] && !data.productions.is_empty() {
+        if !cycles_found && !productive[idx] && !data.productions.is_empty() {
             diagnostics.push(
                 Diagnostic::new(
                     Code::Unproductive,

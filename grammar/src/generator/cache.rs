@@ -219,6 +219,22 @@ impl Cache {
         Ok(next)
     }
 
+    /// The N of a triple (the table must have been built), as symbol sequences.
+    pub(crate) fn target_forms(
+        &self,
+        state: StateId,
+        entry_idx: usize,
+        option_idx: usize,
+    ) -> Vec<Vec<Symbol>> {
+        self.states[state.as_usize()]
+            .table
+            .as_ref()
+            .and_then(|table| table.commands.get(entry_idx))
+            .and_then(|entry| entry.targets.get(option_idx))
+            .map(|(nset, _)| nset.iter().map(|&f| self.arena.symbols(f)).collect())
+            .unwrap_or_default()
+    }
+
     /// Eager mode: the common terminal prefix of every form of `state`, and the state without it.
     pub(crate) fn eager(&mut self, state: StateId) -> (Terminals, StateId) {
         if let Some((prefix, stripped)) = &self.states[state.as_usize()].eager {

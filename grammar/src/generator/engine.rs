@@ -3,7 +3,7 @@
 use super::cache::{Cache, CacheStats, StateId, Terminals};
 use super::error::GenerateError;
 use super::policy::{Choice, ChoicePolicy};
-use crate::ir::{Grammar, NonterminalId, TerminalId};
+use crate::ir::{Grammar, NonterminalId, Symbol, TerminalId};
 use std::sync::Arc;
 
 /// When terminals are emitted.
@@ -120,6 +120,17 @@ impl Reaction {
     }
 }
 
+/// One (T, C, N) triple of a state, for inspection (see [`Generator::triples`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Triple {
+    /// T: the terminals emitted when this triple is chosen.
+    pub terminals: Vec<TerminalId>,
+    /// C: the command.
+    pub command: NonterminalId,
+    /// N: the sentential forms of the next state, before its update.
+    pub forms: Vec<Vec<Symbol>>,
+}
+
 /// What the generator emitted at end of input.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Ending {
@@ -193,6 +204,40 @@ impl<'g, P: ChoicePolicy> Generator<'g, P> {
     pub fn valid_commands(&mut self) -> Vec<NonterminalId> {
         let table = self.cache.table(self.grammar, self.current);
         table.commands.iter().map(|e| e.command).collect()
+    }
+
+    /// Every (T, C, N) triple of the current state, commands in `%commands` order and each
+    /// command's triples in the order a policy sees them. N is given unexpanded, as in SPEC §1.2,
+    /// its forms sorted by their text. For looking at a state; [`react`](Self::react) does not
+    /// need it.
+    pub fn triples(&mut self) -> Vec<Triple> {
+        let grammar = self.grammar;
+        let state = self.current;
+        let plan: Vec<(usize, NonterminalId, Vec<Terminals>)> = self
+            .cache
+            .table(grammar, state)
+            .commands
+            .iter()
+            .enumerate()
+            .map(|(idx, entry)| (idx, entry.command, entry.options.clone()))
+            .collect();
+        let mut out = Vec::new();
+        for (entry_idx, command, options) in plan {
+            for (option_idx, terminals) in options.into_iter().enumerate() {
+                let mut forms = self.cache.target_forms(state, entry_idx, option_idx);
+                forms.sort_by_cached_key(|form| {
+                    form.iter()
+                        .map(|&s| grammar.symbol_text(s))
+                        .collect::<Vec<_>>()
+                });
+                out.push(Triple {
+                    terminals: terminals.to_vec(),
+                    command,
+                    forms,
+                });
+            }
+        }
+        out
     }
 
     /// Reacts to a command given by name; unknown names are ignored with a reason.
@@ -290,3 +335,6 @@ impl<'g, P: ChoicePolicy> Generator<'g, P> {
         })
     }
 }
+
+#[cfg(test)]
+mod test;

@@ -38,6 +38,6 @@ mod policy;
 
 pub use cache::CacheStats;
 pub(crate) use cache::{Cache, StateId};
-pub use engine::{Config, Ending, Generator, IgnoreReason, Mode, Reaction};
+pub use engine::{Config, Ending, Generator, IgnoreReason, Mode, Reaction, Triple};
 pub use error::GenerateError;
 pub use policy::{Choice, ChoicePolicy, FirstPolicy, RandomPolicy, DEFAULT_SEED};
