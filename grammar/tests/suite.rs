@@ -78,9 +78,15 @@ fn diagnostics() {
             continue;
         }
         if let Some(message) = &case.message {
-            let first = report.diagnostics().first().map(|d| d.message().to_string());
+            let first = report
+                .diagnostics()
+                .first()
+                .map(|d| d.message().to_string());
             if first.as_deref() != Some(message.as_str()) {
-                failures.push(format!("{}: message {first:?}, expected {message:?}", case.name));
+                failures.push(format!(
+                    "{}: message {first:?}, expected {message:?}",
+                    case.name
+                ));
             }
         }
         // A grammar with errors is never half-loaded.
@@ -121,9 +127,12 @@ fn play(grammar: &Grammar, mode: Mode, commands: &str) -> Vec<String> {
     }
     let ending = generator.finish().expect("finish");
     lines.push(if ending.complete {
-        format!("end: complete {}", generator.names(&ending.emitted).join(" "))
-            .trim_end()
-            .to_string()
+        format!(
+            "end: complete {}",
+            generator.names(&ending.emitted).join(" ")
+        )
+        .trim_end()
+        .to_string()
     } else {
         "end: incomplete".to_string()
     });
