@@ -1,0 +1,331 @@
+//! End-to-end tests of the `chauffeur` program: exit codes, messages, the transcript format,
+//! line-by-line answers on a live pipe, and byte-identical output for the same seed.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn wheel() -> PathBuf {
+    root().join("scenarios/grammars/wheel.cfg")
+}
+
+fn chauffeur(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chauffeur"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run chauffeur")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn path(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
+
+/// Shows expected and actual as two blocks when they differ.
+macro_rules! assert_lines {
+    ($actual:expr, $expected:expr) => {{
+        let actual: Vec<String> = $actual.lines().map(str::to_string).collect();
+        let expected: Vec<String> = $expected.iter().map(|s: &&str| s.to_string()).collect();
+        assert!(
+            actual == expected,
+            "\n--- expected\n{}\n--- actual\n{}\n",
+            expected.join("\n"),
+            actual.join("\n")
+        );
+    }};
+}
+
+#[test]
+fn check_clean_file_exits_0() {
+    let out = chauffeur(&["check", "scenarios/grammars/wheel.cfg"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_lines!(text(&out.stdout), ["scenarios/grammars/wheel.cfg: ok"]);
+}
+
+#[test]
+fn check_errors_exit_1_with_position_caret_and_help() {
+    let out = chauffeur(&[
+        "check",
+        "tests/fixtures/undefined.cfg",
+        "tests/fixtures/cycle.cfg",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout
+            .contains("tests/fixtures/undefined.cfg:3:9: error: undefined nonterminal `A` [G010]"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("3 │ S -> Go A\n  │         ^ used here but never defined"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("tests/fixtures/cycle.cfg:3:10: error: unbounded run of terminals without a command: S -> A -> 'x' A [G020]"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("help: put a command before the recursive `A`"),
+        "{stdout}"
+    );
+    assert!(stdout.ends_with("2 errors, 0 warnings\n"), "{stdout}");
+}
+
+#[test]
+fn check_warnings_alone_exit_0() {
+    let out = chauffeur(&["check", "tests/fixtures/warning.cfg"]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.starts_with(
+            "tests/fixtures/warning.cfg:4:1: warning: command `Halt` can never be accepted [G103]"
+        ),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn check_json_is_one_array_for_tools() {
+    let out = chauffeur(&[
+        "check",
+        "--format",
+        "json",
+        "tests/fixtures/undefined.cfg",
+        "tests/fixtures/missing.cfg",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let items = value.as_array().expect("array");
+    assert_eq!(items.len(), 2);
+    assert_eq!(items[0]["code"], "G010");
+    assert_eq!(items[0]["line"], 3);
+    assert_eq!(items[0]["column"], 9);
+    assert_eq!(items[0]["severity"], "error");
+    assert_eq!(items[0]["file"], "tests/fixtures/undefined.cfg");
+    assert_eq!(items[1]["code"], "G000");
+    assert!(items[1]["message"]
+        .as_str()
+        .unwrap_or("")
+        .starts_with("cannot read the file"));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(chauffeur(&["check"]).status.code(), Some(2));
+    assert_eq!(chauffeur(&["generate"]).status.code(), Some(2));
+    let out = chauffeur(&["generate", path(&wheel()), "--mode", "lazy"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("invalid value 'lazy'"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn generate_prints_the_spec_transcript() {
+    let out = chauffeur(&[
+        "generate",
+        path(&wheel()),
+        "--policy",
+        "first",
+        "--commands",
+        "ToLeft Finish Foo ToLeft Break Finish",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_lines!(
+        text(&out.stdout),
+        [
+            r#"{"command":"ToLeft","accepted":true,"emitted":["PL1","LWL"]}"#,
+            r#"{"command":"Finish","accepted":false,"reason":"not valid now","valid":["ToLeft","ToRight","Break"],"emitted":[]}"#,
+            r#"{"command":"Foo","accepted":false,"reason":"unknown command","emitted":[]}"#,
+            r#"{"command":"ToLeft","accepted":true,"emitted":["LWL"]}"#,
+            r#"{"command":"Break","accepted":true,"emitted":["BRK"]}"#,
+            r#"{"command":"Finish","accepted":true,"emitted":["LR","FIN"]}"#,
+            r#"{"end":true,"complete":true,"emitted":[]}"#,
+        ]
+    );
+}
+
+#[test]
+fn generate_paper_mode_keeps_the_lag() {
+    let out = chauffeur(&[
+        "generate",
+        path(&wheel()),
+        "--policy",
+        "first",
+        "--mode",
+        "paper",
+        "--commands",
+        "ToLeft Break Finish",
+    ]);
+    assert_lines!(
+        text(&out.stdout),
+        [
+            r#"{"command":"ToLeft","accepted":true,"emitted":["PL1"]}"#,
+            r#"{"command":"Break","accepted":true,"emitted":["LWL"]}"#,
+            r#"{"command":"Finish","accepted":true,"emitted":["BRK","LR"]}"#,
+            r#"{"end":true,"complete":true,"emitted":["FIN"]}"#,
+        ]
+    );
+}
+
+#[test]
+fn generate_answers_each_stdin_line_at_once() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chauffeur"))
+        .args(["generate", path(&wheel()), "--seed", "3"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let mut stdin = child.stdin.take().expect("stdin");
+    let mut stdout = BufReader::new(child.stdout.take().expect("stdout"));
+    // Each answer is read before the next command is written: this would block forever if
+    // the program buffered its output.
+    let mut answers = Vec::new();
+    for command in ["ToLeft", "", "# a comment", "Break", "Nope", "Finish"] {
+        writeln!(stdin, "{command}").expect("write");
+        stdin.flush().expect("flush");
+        if command.is_empty() || command.starts_with('#') {
+            continue;
+        }
+        let mut line = String::new();
+        stdout.read_line(&mut line).expect("read");
+        answers.push(line);
+    }
+    drop(stdin);
+    let mut end = String::new();
+    stdout.read_line(&mut end).expect("read end");
+    assert!(child.wait().expect("wait").success());
+    assert!(
+        answers[0].starts_with(r#"{"command":"ToLeft","accepted":true"#),
+        "{answers:?}"
+    );
+    assert!(
+        answers[1].starts_with(r#"{"command":"Break","accepted":true,"emitted":["BRK"]"#),
+        "{answers:?}"
+    );
+    assert_eq!(
+        answers[2],
+        "{\"command\":\"Nope\",\"accepted\":false,\"reason\":\"unknown command\",\"emitted\":[]}\n"
+    );
+    assert!(
+        answers[3].starts_with(r#"{"command":"Finish","accepted":true"#),
+        "{answers:?}"
+    );
+    assert_eq!(end, "{\"end\":true,\"complete\":true,\"emitted\":[]}\n");
+}
+
+#[test]
+fn same_seed_same_bytes_and_the_default_seed_is_named() {
+    let commands = "ToLeft ToLeft Break ToRight Break ToLeft Break Finish";
+    let run = |seed: Option<&str>| {
+        let wheel = wheel();
+        let mut args = vec!["generate", path(&wheel), "--commands", commands];
+        if let Some(seed) = seed {
+            args.extend(["--seed", seed]);
+        }
+        chauffeur(&args)
+    };
+    let a = run(Some("42"));
+    let b = run(Some("42"));
+    assert_eq!(a.stdout, b.stdout);
+    assert!(a.stderr.is_empty(), "{}", text(&a.stderr));
+    let default = run(None);
+    assert!(
+        text(&default.stderr).contains("default seed 1"),
+        "{}",
+        text(&default.stderr)
+    );
+    assert_eq!(default.stdout, run(Some("1")).stdout);
+    // Different seeds do choose differently on this stream (grab points, hands, regrabs).
+    let outputs: std::collections::HashSet<Vec<u8>> = (0..8)
+        .map(|seed| run(Some(&seed.to_string())).stdout)
+        .collect();
+    assert!(outputs.len() > 1, "eight seeds gave one transcript");
+}
+
+#[test]
+fn generate_refuses_a_bad_grammar_without_output() {
+    let out = chauffeur(&["generate", "tests/fixtures/cycle.cfg", "--commands", "Go"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("tests/fixtures/cycle.cfg:3:10: error:"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("chauffeur: error: tests/fixtures/cycle.cfg has errors"),
+        "{stderr}"
+    );
+    let missing = chauffeur(&["generate", "tests/fixtures/missing.cfg", "--commands", "Go"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(
+        text(&missing.stderr).contains("tests/fixtures/missing.cfg: cannot read"),
+        "{}",
+        text(&missing.stderr)
+    );
+}
+
+#[test]
+fn a_bound_stops_the_run_and_keeps_what_was_written() {
+    let commands = vec!["Go"; 100].join(" ");
+    let out = chauffeur(&[
+        "generate",
+        "tests/fixtures/ambiguous.cfg",
+        "--policy",
+        "first",
+        "--max-forms",
+        "50",
+        "--commands",
+        &commands,
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = text(&out.stdout);
+    let n_lines = stdout.lines().count();
+    assert!(
+        (20..30).contains(&n_lines),
+        "{n_lines} lines before the bound"
+    );
+    assert!(stdout
+        .lines()
+        .all(|l| l == r#"{"command":"Go","accepted":true,"emitted":[]}"#));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("exceeds the limit of 50; consider raising --max-forms"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn states_counts_and_draws_the_graph() {
+    let out = chauffeur(&["states", path(&wheel())]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.starts_with("states: "), "{stdout}");
+    assert!(stdout.contains("transitions: "), "{stdout}");
+    assert!(!stdout.contains("not complete"), "{stdout}");
+    let dot = chauffeur(&["states", path(&wheel()), "--dot"]);
+    let graph = text(&dot.stdout);
+    assert!(graph.starts_with("digraph states {"), "{graph}");
+    assert!(graph.contains("[label=\"ToLeft / PL1 LWL\"]"), "{graph}");
+    assert!(graph.contains("doublecircle"), "{graph}");
+    assert!(text(&dot.stderr).starts_with("states: "));
+    let bounded = chauffeur(&["states", "tests/fixtures/ambiguous.cfg", "--max", "5"]);
+    let stdout = text(&bounded.stdout);
+    assert!(stdout.starts_with("states: 5\n"), "{stdout}");
+    assert!(
+        stdout.contains("stopped at the bound of 5 states"),
+        "{stdout}"
+    );
+}
