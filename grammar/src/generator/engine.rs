@@ -167,6 +167,13 @@ impl<'g, P: ChoicePolicy> Generator<'g, P> {
         })
     }
 
+    /// Goes back to the state after start, keeping the cache (and the policy's state): a new
+    /// run over the same grammar starts warm.
+    pub fn restart(&mut self) -> Result<(), GenerateError> {
+        self.current = self.cache.initial(self.grammar)?;
+        Ok(())
+    }
+
     /// The grammar.
     pub fn grammar(&self) -> &'g Grammar {
         self.grammar
