@@ -134,3 +134,26 @@ fn the_form_bound_stops_an_exploding_state() {
         "{error}"
     );
 }
+
+#[test]
+fn the_step_bound_stops_a_wide_update() {
+    // Eight binary choices before the command: 2^8 frontier forms and about 2^9 expansions.
+    let text = "%commands Go\nS -> A A A A A A A A Go\nA -> 'a' | 'b'\nGo ->\n";
+    let loaded = crate::check_text("wide.cfg", text).into_result().unwrap();
+    let tight = Config {
+        max_steps: 100,
+        ..Config::default()
+    };
+    let error = Generator::new(&loaded.grammar, tight, FirstPolicy)
+        .err()
+        .expect("the step bound must be hit");
+    assert!(error.is_step_limit(), "{error}");
+    assert!(
+        error.to_string().contains("exceeds the limit of 100"),
+        "{error}"
+    );
+    let mut roomy = Generator::new(&loaded.grammar, Config::default(), FirstPolicy).unwrap();
+    assert_eq!(roomy.n_forms(), 256);
+    let reaction = roomy.react_named("Go").unwrap();
+    assert_eq!(roomy.names(reaction.terminals()), ["a"; 8]);
+}
