@@ -88,6 +88,10 @@ struct Limits {
     /// Most forms one state update may expand.
     #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().max_steps)]
     max_steps: usize,
+    /// Memory for interned states, in MiB: the generator's cache is cleared above it, and
+    /// `states` stops exploring there.
+    #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().cache_limit_bytes >> 20)]
+    max_memory_mib: usize,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -118,7 +122,7 @@ impl ModeArg {
             },
             max_forms: limits.max_forms,
             max_steps: limits.max_steps,
-            ..Config::default()
+            cache_limit_bytes: limits.max_memory_mib.saturating_mul(1 << 20),
         }
     }
 }

@@ -16,7 +16,12 @@ pub fn run(path: &Path, max: usize, dot: bool, config: Config) -> Result<ExitCod
         graph.edges().len(),
         config.mode.as_str()
     );
-    if graph.truncated() {
+    if graph.memory_bound_hit() {
+        summary.push_str(&format!(
+            "\nstopped at the memory bound of {} MiB: the graph is not complete (raise --max-memory-mib)",
+            config.cache_limit_bytes >> 20
+        ));
+    } else if graph.truncated() {
         summary.push_str(&format!(
             "\nstopped at the bound of {max} states: the graph is not complete (raise --max)"
         ));

@@ -328,4 +328,16 @@ fn states_counts_and_draws_the_graph() {
         stdout.contains("stopped at the bound of 5 states"),
         "{stdout}"
     );
+    let memory = chauffeur(&[
+        "states",
+        "tests/fixtures/ambiguous.cfg",
+        "--max-memory-mib",
+        "0",
+    ]);
+    let stdout = text(&memory.stdout);
+    assert!(stdout.starts_with("states: 1\n"), "{stdout}");
+    assert!(
+        stdout.contains("stopped at the memory bound of 0 MiB"),
+        "{stdout}"
+    );
 }

@@ -179,6 +179,16 @@ proptest! {
             }
             return Ok(());
         };
+        // Property 5, second half: an accepted grammar's first update (from `[S]`, before any
+        // command can grow the state) always ends within the bounds.
+        for mode in [Mode::Eager, Mode::Paper] {
+            let started = chauffeur_grammar::generator::Generator::new(
+                loaded,
+                test_config(mode),
+                chauffeur_grammar::generator::FirstPolicy,
+            );
+            prop_assert!(started.is_ok(), "{:?}\n{}", started.err(), grammar.text);
+        }
         // Printing and parsing back gives the same grammar.
         let reparsed = check_text("again.cfg", &loaded.to_text());
         prop_assert_eq!(reparsed.grammar().map(|g| g.to_text()), Some(loaded.to_text()));

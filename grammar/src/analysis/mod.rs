@@ -97,23 +97,38 @@ pub(crate) fn command_free_productive(grammar: &Grammar) -> Vec<bool> {
     fixed_point(grammar, |id| !grammar.is_command(id))
 }
 
+/// The least fixed point with a worklist: each production keeps a count of right-hand-side
+/// nonterminals not yet known to be done, so the work is linear in the grammar's size (a
+/// naive repeat-until-stable loop is quadratic on long chains).
 fn fixed_point(grammar: &Grammar, allowed: impl Fn(NonterminalId) -> bool) -> Vec<bool> {
     let mut done = vec![false; grammar.n_nonterminals()];
-    let mut changed = true;
-    while changed {
-        changed = false;
-        for production in grammar.productions() {
-            let lhs = production.lhs().as_usize();
-            if done[lhs] || !allowed(production.lhs()) {
-                continue;
+    let mut missing: Vec<usize> = Vec::with_capacity(grammar.productions().len());
+    let mut users: Vec<Vec<usize>> = vec![Vec::new(); grammar.n_nonterminals()];
+    let mut ready = Vec::new();
+    for (idx, production) in grammar.productions().iter().enumerate() {
+        let mut count = 0;
+        for symbol in production.rhs() {
+            if let Symbol::Nonterminal(n) = *symbol {
+                count += 1;
+                users[n.as_usize()].push(idx);
             }
-            let all = production.rhs().iter().all(|symbol| match symbol {
-                Symbol::Terminal(_) => true,
-                Symbol::Nonterminal(n) => done[n.as_usize()],
-            });
-            if all {
-                done[lhs] = true;
-                changed = true;
+        }
+        missing.push(count);
+        if count == 0 {
+            ready.push(idx);
+        }
+    }
+    while let Some(idx) = ready.pop() {
+        let lhs = grammar.productions()[idx].lhs();
+        if done[lhs.as_usize()] || !allowed(lhs) {
+            continue;
+        }
+        done[lhs.as_usize()] = true;
+        for &user in &users[lhs.as_usize()] {
+            // A symbol used twice in one production is counted twice, and released twice.
+            missing[user] -= 1;
+            if missing[user] == 0 {
+                ready.push(user);
             }
         }
     }

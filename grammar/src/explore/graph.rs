@@ -27,6 +27,7 @@ pub struct StateGraph {
     finishing: Vec<bool>,
     n_forms: Vec<usize>,
     truncated: bool,
+    memory_bound_hit: bool,
     names: Vec<String>,
     terminal_names: Vec<String>,
 }
@@ -52,9 +53,15 @@ impl StateGraph {
         self.n_forms[idx]
     }
 
-    /// Whether the bound stopped the exploration (then the graph is not the whole space).
+    /// Whether a bound stopped the exploration (then the graph is not the whole space).
     pub fn truncated(&self) -> bool {
         self.truncated
+    }
+
+    /// Whether the bound that stopped it was memory ([`Config::cache_limit_bytes`]) rather
+    /// than the number of states.
+    pub fn memory_bound_hit(&self) -> bool {
+        self.memory_bound_hit
     }
 
     /// The graph in Graphviz `dot` syntax: states as nodes (double circles where the input may
@@ -104,7 +111,8 @@ fn escape(text: &str) -> String {
 
 /// Explores the states reachable from start under every command and every choice, breadth
 /// first, stopping once `max_states` states are found (the graph then says
-/// [`truncated`](StateGraph::truncated)). `config.mode` decides whether forced prefixes are
+/// [`truncated`](StateGraph::truncated)), or once the interned states take more than
+/// `config.cache_limit_bytes` (a few states of huge grammars can). `config.mode` decides whether forced prefixes are
 /// emitted eagerly, as in the generator; the limits of `config` apply to every update.
 pub fn explore(
     grammar: &Grammar,
@@ -119,7 +127,13 @@ pub fn explore(
     let mut queue = VecDeque::from([initial]);
     let mut edges = Vec::new();
     let mut truncated = false;
+    let mut memory_bound_hit = false;
     while let Some(state) = queue.pop_front() {
+        if cache.approx_bytes() > config.cache_limit_bytes {
+            truncated = true;
+            memory_bound_hit = true;
+            break;
+        }
         let from = index[&state];
         let table = cache.table(grammar, state);
         let plan: Vec<(usize, NonterminalId, Vec<Vec<TerminalId>>)> = table
@@ -176,6 +190,7 @@ pub fn explore(
         finishing,
         n_forms,
         truncated,
+        memory_bound_hit,
         names: (0..grammar.n_nonterminals())
             .map(|i| grammar.nonterminal_name(NonterminalId::new(i)).to_string())
             .collect(),
