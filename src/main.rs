@@ -85,7 +85,7 @@ struct Limits {
     /// Most sentential forms one state may hold.
     #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().max_forms)]
     max_forms: usize,
-    /// Most forms one state update may expand.
+    /// Most work one state update may do: one step per expanded form and per symbol written.
     #[arg(long, default_value_t = chauffeur_grammar::generator::Config::default().max_steps)]
     max_steps: usize,
     /// Memory for interned states, in MiB: the generator's cache is cleared above it, and

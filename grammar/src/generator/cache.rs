@@ -334,7 +334,8 @@ impl Cache {
     /// SPEC §1.2's state update: expand the leftmost non-command nonterminal of every form with
     /// every production until a command is leftmost (or none is left). Each distinct
     /// intermediate form is expanded once, so the work grows with the number of distinct forms,
-    /// not with the number of derivations. Returns the frontier, sorted.
+    /// not with the number of derivations. Steps count expansions plus symbols written, and are
+    /// bounded by `max_steps`. Returns the frontier, sorted.
     fn update(&mut self, grammar: &Grammar, nset: &[FormId]) -> Result<Vec<FormId>, GenerateError> {
         let mut visited = std::mem::take(&mut self.visited);
         let mut stack = std::mem::take(&mut self.stack);
@@ -366,9 +367,13 @@ impl Cache {
                             frontier.push(form);
                             break;
                         }
+                        // A step is a symbol written: each production's right-hand side and
+                        // the terminals in front of it are written anew, so the bound also
+                        // caps the memory one update can take (long terminal prefixes).
                         steps += 1;
                         for &production in grammar.productions_of(n).iter().rev() {
                             let rhs = grammar.production(production).rhs();
+                            steps += rhs.len() + prefix.len();
                             let expanded = self.arena.push_all(rhs, tail);
                             stack.push(self.arena.push_all(&prefix, expanded));
                         }

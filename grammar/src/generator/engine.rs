@@ -35,7 +35,9 @@ pub struct Config {
     pub mode: Mode,
     /// Most sentential forms one state may hold; more is a [`GenerateError`].
     pub max_forms: usize,
-    /// Most forms one state update may expand; more is a [`GenerateError`].
+    /// Most work one state update may do, in steps: one per expanded form plus one per symbol
+    /// written (a production's right-hand side and the terminals re-written in front of it);
+    /// more is a [`GenerateError`]. This also bounds the memory one update can take.
     pub max_steps: usize,
     /// Above about this many bytes the state cache is cleared (between two commands, keeping
     /// the current state), so memory stays bounded on grammars with unboundedly many states.

@@ -48,7 +48,7 @@ impl GenerateError {
         matches!(self.kind, GenerateErrorKind::FormLimit { .. })
     }
 
-    /// Whether one update took more expansion steps than [`Config::max_steps`](super::Config).
+    /// Whether one update took more steps (expansions and symbols written) than [`Config::max_steps`](super::Config).
     pub fn is_step_limit(&self) -> bool {
         matches!(self.kind, GenerateErrorKind::StepLimit { .. })
     }
@@ -69,7 +69,7 @@ impl std::fmt::Display for GenerateError {
             ),
             GenerateErrorKind::StepLimit { steps, limit } => write!(
                 f,
-                "one state update took {steps} expansion steps, which exceeds the limit of {limit}; \
+                "one state update took {steps} steps (expansions and symbols written), which exceeds the limit of {limit}; \
                  consider raising --max-steps or making the grammar less ambiguous"
             ),
             GenerateErrorKind::BadChoice { chosen, n_options } => write!(

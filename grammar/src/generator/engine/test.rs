@@ -157,3 +157,20 @@ fn the_step_bound_stops_a_wide_update() {
     let reaction = roomy.react_named("Go").unwrap();
     assert_eq!(roomy.names(reaction.terminals()), ["a"; 8]);
 }
+
+#[test]
+fn a_long_terminal_prefix_hits_the_step_bound_not_the_memory() {
+    // 3^8 = 6561 frontier forms, each behind 2,000 terminals that every expansion re-writes:
+    // about 10^8 symbols without the bound. Counting written symbols stops it early.
+    let prefix = vec!["'a'"; 2000].join(" ");
+    let text = format!(
+        "%commands Go\nS -> {prefix} A\nA -> B B B B B B B B Go\nB -> 'x' | 'y' | 'z'\nGo ->\n"
+    );
+    let loaded = crate::check_text("prefix.cfg", &text)
+        .into_result()
+        .unwrap();
+    let error = Generator::new(&loaded.grammar, Config::default(), FirstPolicy)
+        .err()
+        .expect("the step bound must be hit");
+    assert!(error.is_step_limit(), "{error}");
+}
