@@ -30,6 +30,10 @@ impl StateId {
 /// A terminal string shared between tables and reactions.
 pub(crate) type Terminals = Arc<[TerminalId]>;
 
+/// A set of forms (sorted IDs), shared between the index maps and the states or tables that
+/// hold it, so each set is stored once.
+type Forms = Arc<[FormId]>;
+
 /// The triples of one command in one state, ordered by their terminals.
 #[derive(Clone, Debug)]
 pub(crate) struct CommandEntry {
@@ -37,7 +41,7 @@ pub(crate) struct CommandEntry {
     /// The T of each triple, sorted.
     pub(crate) options: Vec<Terminals>,
     /// The N of each triple (sorted form IDs), and its frontier once resolved.
-    targets: Vec<(Box<[FormId]>, Option<StateId>)>,
+    targets: Vec<(Forms, Option<StateId>)>,
 }
 
 /// Everything a state can do next.
@@ -57,7 +61,7 @@ impl Table {
 
 #[derive(Clone, Debug)]
 struct StateData {
-    forms: Box<[FormId]>,
+    forms: Forms,
     table: Option<Box<Table>>,
     /// Eager mode: the terminals every continuation starts with, and the state without them.
     eager: Option<(Terminals, StateId)>,
@@ -83,8 +87,8 @@ pub struct CacheStats {
 pub(crate) struct Cache {
     arena: FormArena,
     states: Vec<StateData>,
-    frontiers: FxHashMap<Box<[FormId]>, StateId>,
-    successors: FxHashMap<Box<[FormId]>, StateId>,
+    frontiers: FxHashMap<Forms, StateId>,
+    successors: FxHashMap<Forms, StateId>,
     /// For every nonterminal, its position in `%commands` (`u32::MAX` for non-commands).
     command_rank: Vec<u32>,
     max_forms: usize,
@@ -147,7 +151,7 @@ impl Cache {
         let start = self
             .arena
             .cons(Symbol::Nonterminal(grammar.start()), FormId::EMPTY);
-        self.successor(grammar, vec![start])
+        self.successor(grammar, Forms::from([start]))
     }
 
     /// Forgets everything but `keep`, which is re-interned; returns its new ID.
@@ -209,7 +213,7 @@ impl Cache {
             .and_then(|entry| entry.targets.get(option_idx));
         let nset = match target {
             Some((_, Some(next))) => return Ok(*next),
-            Some((nset, None)) => nset.to_vec(),
+            Some((nset, None)) => nset.clone(),
             None => return Err(GenerateError::internal("next() before table()")),
         };
         let next = self.successor(grammar, nset)?;
@@ -298,20 +302,15 @@ impl Cache {
     }
 
     /// The frontier state of an N set, interned by the N set and by the frontier.
-    fn successor(
-        &mut self,
-        grammar: &Grammar,
-        mut nset: Vec<FormId>,
-    ) -> Result<StateId, GenerateError> {
-        nset.sort_unstable();
-        nset.dedup();
-        if let Some(&state) = self.successors.get(nset.as_slice()) {
+    fn successor(&mut self, grammar: &Grammar, nset: Forms) -> Result<StateId, GenerateError> {
+        if let Some(&state) = self.successors.get(&nset) {
             return Ok(state);
         }
         let frontier = self.update(grammar, &nset)?;
         let state = self.intern_frontier(frontier);
-        self.approx_bytes += nset.len() * ID_BYTES + ENTRY_BYTES;
-        self.successors.insert(nset.into_boxed_slice(), state);
+        // The set itself is counted where it was made (a table's targets).
+        self.approx_bytes += ENTRY_BYTES;
+        self.successors.insert(nset, state);
         Ok(state)
     }
 
@@ -320,8 +319,8 @@ impl Cache {
             return state;
         }
         let state = StateId(self.states.len() as u32);
-        let forms: Box<[FormId]> = forms.into_boxed_slice();
-        self.approx_bytes += 2 * (forms.len() * ID_BYTES + ENTRY_BYTES);
+        let forms: Forms = Forms::from(forms);
+        self.approx_bytes += forms.len() * ID_BYTES + 2 * ENTRY_BYTES;
         self.frontiers.insert(forms.clone(), state);
         self.states.push(StateData {
             forms,
@@ -448,7 +447,7 @@ impl Cache {
             }
             if let Some(entry) = commands.last_mut() {
                 entry.options.push(Terminals::from(terminals));
-                entry.targets.push((nset.into_boxed_slice(), None));
+                entry.targets.push((Forms::from(nset), None));
             }
         }
         Table {
