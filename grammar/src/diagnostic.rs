@@ -73,6 +73,10 @@ codes! {
     CommandNotNonterminal = "G011", Error, "`%commands` names something that is not a nonterminal.";
     NoStartSymbol = "G012", Error, "There is no start symbol: no productions, or `%start` names an undefined symbol.";
     CommandFreeCycle = "G020", Error, "The main requirement: an expansion can go on forever without reaching a command.";
+    SystemSyntax = "G030", Error, "A system file is not valid TOML of the expected shape.";
+    UnknownComponent = "G031", Error, "A system file names a component it does not define, or defines one twice.";
+    SharedNotDeclared = "G032", Error, "A shared command is not a command of a component that shares it.";
+    UnknownDispatch = "G033", Error, "A central grammar's terminal is not a command of any component.";
     Unreachable = "G101", Warning, "A nonterminal cannot be reached from the start symbol.";
     Unproductive = "G102", Warning, "A nonterminal can never derive a string of terminals.";
     CommandNeverAccepted = "G103", Warning, "A command can never be the next command in any state.";

@@ -48,6 +48,7 @@ mod ir;
 mod load;
 pub mod source;
 pub mod syntax;
+pub mod system;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};
 pub use ir::{Grammar, NonterminalId, Production, ProductionId, Symbol, TerminalId};

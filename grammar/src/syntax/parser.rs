@@ -264,6 +264,17 @@ fn parse_production(tokens: &[Spanned], line_end: usize) -> Result<ProductionLin
             token: Token::Unterminated,
             span,
         }) => return Err(unterminated(*span)),
+        Some(Spanned {
+            token: Token::Bar,
+            span,
+        }) => {
+            return Err(Diagnostic::new(
+                Code::ExpectedNonterminal,
+                "expected a nonterminal on the left-hand side, found `|`",
+                Label::new(*span, "an alternative cannot start a line"),
+            )
+            .with_help("end the previous line with `\\` to continue it on this one (as NLTK requires), or join the lines"))
+        }
         Some(other) => {
             return Err(Diagnostic::new(
                 Code::ExpectedNonterminal,

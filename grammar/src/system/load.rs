@@ -1,0 +1,452 @@
+//! Reading a system file and merging its components (SPEC §1.4).
+
+use crate::diagnostic::{Code, Diagnostic, Label, Severity};
+use crate::ir::{Grammar, NonterminalId, TerminalId};
+use crate::load::{check, unreadable};
+use crate::source::{SourceFile, Span};
+use rustc_hash::FxHashMap;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SystemFile {
+    central: Option<Spanned<String>>,
+    #[serde(default)]
+    component: Vec<ComponentEntry>,
+    #[serde(default)]
+    shared: FxHashMap<String, Spanned<Vec<Spanned<String>>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ComponentEntry {
+    name: Spanned<String>,
+    grammar: Spanned<String>,
+}
+
+/// One control's grammar inside a [`System`].
+#[derive(Clone, Debug)]
+pub struct Component {
+    pub(crate) name: String,
+    pub(crate) grammar: Grammar,
+}
+
+impl Component {
+    /// The component's name: the namespace of its symbols (`wheel` in `wheel.PL1`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Its grammar.
+    pub fn grammar(&self) -> &Grammar {
+        &self.grammar
+    }
+}
+
+/// Where one component command goes: which component, which of its commands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Target {
+    /// Index of the component.
+    pub component: usize,
+    /// The command in that component's grammar.
+    pub command: NonterminalId,
+}
+
+/// A parallel communicating grammar system: components, the commands they share, and an
+/// optional central grammar whose terminals are component commands.
+#[derive(Clone, Debug)]
+pub struct System {
+    pub(crate) path: String,
+    pub(crate) components: Vec<Component>,
+    pub(crate) central: Option<Grammar>,
+    /// Every component command by its system name (`wheel.ToLeft`, or a shared name such as
+    /// `WorkWithLever`), with every component it goes to.
+    pub(crate) commands: FxHashMap<String, Vec<Target>>,
+    /// System names in a stable order: components in file order, each in `%commands` order,
+    /// shared names where first declared.
+    pub(crate) command_names: Vec<String>,
+    /// For the central grammar: each terminal's system command name.
+    pub(crate) dispatch: Vec<String>,
+}
+
+impl System {
+    /// The system file's path.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    /// The components, in file order.
+    pub fn components(&self) -> &[Component] {
+        &self.components
+    }
+
+    /// The central grammar, if there is one.
+    pub fn central(&self) -> Option<&Grammar> {
+        self.central.as_ref()
+    }
+
+    /// Every component command's system name, in a stable order.
+    pub fn command_names(&self) -> &[String] {
+        &self.command_names
+    }
+
+    /// Where a component command goes, by its system name (`wheel.ToLeft`, or a shared name).
+    pub fn targets(&self, name: &str) -> Option<&[Target]> {
+        self.commands.get(name).map(|targets| targets.as_slice())
+    }
+
+    /// The component command a central terminal dispatches.
+    pub fn dispatched_by(&self, terminal: TerminalId) -> &str {
+        &self.dispatch[terminal.as_usize()]
+    }
+
+    /// A component's terminal, qualified: `wheel.PL1`.
+    pub fn qualified_terminal(&self, component: usize, terminal: TerminalId) -> String {
+        let component = &self.components[component];
+        format!(
+            "{}.{}",
+            component.name,
+            component.grammar.terminal_name(terminal)
+        )
+    }
+}
+
+/// Everything `check` says about a system: diagnostics of the system file and of every grammar
+/// it names, each with its file, and the system if there is no error.
+#[derive(Debug)]
+pub struct SystemReport {
+    diagnostics: Vec<(SourceFile, Diagnostic)>,
+    system: Option<System>,
+}
+
+impl SystemReport {
+    /// Every diagnostic with the file it is about, in the order found.
+    pub fn diagnostics(&self) -> &[(SourceFile, Diagnostic)] {
+        &self.diagnostics
+    }
+
+    /// Number of errors.
+    pub fn n_errors(&self) -> usize {
+        self.diagnostics
+            .iter()
+            .filter(|(_, d)| d.severity() == Severity::Error)
+            .count()
+    }
+
+    /// The system, if nothing is wrong with it.
+    pub fn system(&self) -> Option<&System> {
+        self.system.as_ref()
+    }
+
+    /// The system, or the report (boxed: it is large) when there are errors.
+    pub fn into_system(self) -> Result<System, Box<SystemReport>> {
+        match self.system {
+            Some(system) => Ok(system),
+            None => Err(Box::new(self)),
+        }
+    }
+
+    /// Every diagnostic drawn, separated by blank lines.
+    pub fn render(&self) -> String {
+        self.diagnostics
+            .iter()
+            .map(|(file, d)| d.render(file))
+            .collect::<Vec<_>>()
+            .join("\n\n")
+    }
+}
+
+fn span(range: std::ops::Range<usize>) -> Span {
+    Span::new(range.start, range.end)
+}
+
+/// Reads a system file and every grammar it names, checks them, and merges them.
+pub fn check_system(path: &Path) -> SystemReport {
+    match SourceFile::read(path) {
+        Ok(file) => check_system_source(file, path.parent().unwrap_or(Path::new("."))),
+        Err(error) => {
+            let (file, diagnostic) = unreadable(&path.display().to_string(), &error);
+            SystemReport {
+                diagnostics: vec![(file, diagnostic)],
+                system: None,
+            }
+        }
+    }
+}
+
+/// [`check_system`] on text; grammar paths are resolved against `base`.
+pub fn check_system_source(file: SourceFile, base: &Path) -> SystemReport {
+    let mut diagnostics: Vec<(SourceFile, Diagnostic)> = Vec::new();
+    let mut error =
+        |file: &SourceFile, diagnostic: Diagnostic| diagnostics.push((file.clone(), diagnostic));
+    let parsed: SystemFile = match toml::from_str(file.text()) {
+        Ok(parsed) => parsed,
+        Err(toml_error) => {
+            let at = toml_error.span().map_or(Span::new(0, 0), span);
+            error(
+                &file,
+                Diagnostic::new(
+                    Code::SystemSyntax,
+                    toml_error.message().trim().to_string(),
+                    Label::new(at, "here"),
+                )
+                .with_help("a system file has `central = \"grammar.cfg\"` (optional), `[[component]]` tables with `name` and `grammar`, and a `[shared]` table of command = [components]"),
+            );
+            return SystemReport {
+                diagnostics,
+                system: None,
+            };
+        }
+    };
+
+    // Components, each grammar checked in its own file.
+    let mut components: Vec<Component> = Vec::new();
+    let mut names: FxHashMap<String, Span> = FxHashMap::default();
+    let mut failed = false;
+    for entry in &parsed.component {
+        let name = entry.name.get_ref().clone();
+        let name_span = span(entry.name.span());
+        if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
+            error(
+                &file,
+                Diagnostic::new(
+                    Code::SystemSyntax,
+                    format!("component name `{name}` is not a plain name"),
+                    Label::new(name_span, "used as a namespace: no dots or spaces"),
+                )
+                .with_help("use a name such as `wheel` or `lever`"),
+            );
+            failed = true;
+            continue;
+        }
+        if let Some(&first) = names.get(&name) {
+            error(
+                &file,
+                Diagnostic::new(
+                    Code::UnknownComponent,
+                    format!("component `{name}` is defined twice"),
+                    Label::new(name_span, "defined again here"),
+                )
+                .with_secondary(Label::new(first, "first defined here"))
+                .with_help("give every component its own name"),
+            );
+            failed = true;
+            continue;
+        }
+        names.insert(name.clone(), name_span);
+        let grammar_path: PathBuf = base.join(entry.grammar.get_ref());
+        let report = match SourceFile::read(&grammar_path) {
+            Ok(grammar_file) => check(grammar_file),
+            Err(io_error) => {
+                error(
+                    &file,
+                    Diagnostic::new(
+                        Code::CannotRead,
+                        format!(
+                            "cannot read grammar `{}` of component `{name}`: {io_error}",
+                            grammar_path.display()
+                        ),
+                        Label::new(span(entry.grammar.span()), "this file"),
+                    )
+                    .with_help("grammar paths are relative to the system file's folder"),
+                );
+                failed = true;
+                continue;
+            }
+        };
+        for diagnostic in report.diagnostics() {
+            error(report.file(), diagnostic.clone());
+        }
+        match report.grammar() {
+            Some(grammar) => components.push(Component {
+                name,
+                grammar: grammar.clone(),
+            }),
+            None => failed = true,
+        }
+    }
+    if parsed.component.is_empty() {
+        error(
+            &file,
+            Diagnostic::new(
+                Code::SystemSyntax,
+                "the system has no components",
+                Label::new(Span::new(0, 0), "expected `[[component]]` tables"),
+            )
+            .with_help("add `[[component]]` with `name = \"wheel\"` and `grammar = \"wheel.cfg\"`"),
+        );
+        failed = true;
+    }
+
+    // Shared commands: every listed component must exist and declare the command.
+    let mut shared: Vec<(&String, &Spanned<Vec<Spanned<String>>>)> = parsed.shared.iter().collect();
+    shared.sort_by_key(|(_, list)| list.span().start);
+    let mut shared_targets: FxHashMap<String, Vec<Target>> = FxHashMap::default();
+    for (command, list) in &shared {
+        let mut targets = Vec::new();
+        for member in list.get_ref() {
+            let member_span = span(member.span());
+            let Some(idx) = components.iter().position(|c| c.name == *member.get_ref()) else {
+                if !failed || !names.contains_key(member.get_ref()) {
+                    error(
+                        &file,
+                        Diagnostic::new(
+                            Code::UnknownComponent,
+                            format!(
+                                "shared command `{command}` names an unknown component `{}`",
+                                member.get_ref()
+                            ),
+                            Label::new(member_span, "no such component"),
+                        )
+                        .with_help("list components defined by `[[component]]` tables"),
+                    );
+                }
+                failed = true;
+                continue;
+            };
+            match components[idx].grammar.command(command) {
+                Some(id) => targets.push(Target {
+                    component: idx,
+                    command: id,
+                }),
+                None => {
+                    error(
+                        &file,
+                        Diagnostic::new(
+                            Code::SharedNotDeclared,
+                            format!(
+                                "component `{}` shares `{command}`, but its grammar has no such command",
+                                member.get_ref()
+                            ),
+                            Label::new(member_span, "does not declare it"),
+                        )
+                        .with_help(format!(
+                            "add `{command}` to the `%commands` of {} and use it there",
+                            components[idx].grammar.source().path()
+                        )),
+                    );
+                    failed = true;
+                }
+            }
+        }
+        shared_targets.insert((*command).clone(), targets);
+    }
+
+    // Every component command gets its system name.
+    let mut commands: FxHashMap<String, Vec<Target>> = FxHashMap::default();
+    let mut command_names = Vec::new();
+    for (idx, component) in components.iter().enumerate() {
+        for &command in component.grammar.commands() {
+            let name = component.grammar.nonterminal_name(command);
+            // Shared only among the components that list it; anywhere else the same name is
+            // that component's own command.
+            let listed = shared_targets
+                .get(name)
+                .is_some_and(|targets| targets.iter().any(|t| t.component == idx));
+            let system_name = if listed {
+                name.to_string()
+            } else {
+                format!("{}.{name}", component.name)
+            };
+            if !commands.contains_key(&system_name) {
+                command_names.push(system_name.clone());
+            }
+            let targets = commands.entry(system_name).or_default();
+            let target = Target {
+                component: idx,
+                command,
+            };
+            if !targets.contains(&target) {
+                targets.push(target);
+            }
+        }
+    }
+    // A shared command goes only to the components that list it.
+    for (name, targets) in shared_targets {
+        commands.insert(name, targets);
+    }
+
+    // The central grammar: each terminal must be a component command.
+    let mut central = None;
+    let mut dispatch = Vec::new();
+    if let Some(central_path) = &parsed.central {
+        let path = base.join(central_path.get_ref());
+        match SourceFile::read(&path) {
+            Err(io_error) => {
+                error(
+                    &file,
+                    Diagnostic::new(
+                        Code::CannotRead,
+                        format!(
+                            "cannot read the central grammar `{}`: {io_error}",
+                            path.display()
+                        ),
+                        Label::new(span(central_path.span()), "this file"),
+                    )
+                    .with_help("grammar paths are relative to the system file's folder"),
+                );
+                failed = true;
+            }
+            Ok(central_file) => {
+                let report = check(central_file);
+                for diagnostic in report.diagnostics() {
+                    error(report.file(), diagnostic.clone());
+                }
+                match report.grammar() {
+                    None => failed = true,
+                    Some(grammar) => {
+                        for t in 0..grammar.n_terminals() {
+                            let name = grammar.terminal_name(TerminalId::new(t)).to_string();
+                            if !commands.contains_key(&name) && !failed {
+                                let at = first_use(grammar, TerminalId::new(t));
+                                let mut diagnostic = Diagnostic::new(
+                                    Code::UnknownDispatch,
+                                    format!("central terminal '{name}' is not a component command"),
+                                    Label::new(at, "dispatched here"),
+                                );
+                                diagnostic = match name.split_once('.') {
+                                    Some((component, command)) if shared_targets_contains(&commands, command) => diagnostic
+                                        .with_help(format!("`{command}` is shared: dispatch it as '{command}', and every component that shares it receives it (not only `{component}`)")),
+                                    _ => diagnostic.with_help("central terminals are component commands, qualified as 'wheel.ToLeft', or shared commands such as 'WorkWithLever'"),
+                                };
+                                error(grammar.source(), diagnostic);
+                                failed = true;
+                            }
+                            dispatch.push(name);
+                        }
+                        central = Some(grammar.clone());
+                    }
+                }
+            }
+        }
+    }
+
+    let system = (!failed).then(|| System {
+        path: file.path().to_string(),
+        components,
+        central,
+        commands,
+        command_names,
+        dispatch,
+    });
+    SystemReport {
+        diagnostics,
+        system,
+    }
+}
+
+fn shared_targets_contains(commands: &FxHashMap<String, Vec<Target>>, name: &str) -> bool {
+    commands.contains_key(name) && !name.contains('.')
+}
+
+/// Where a terminal is first written in its grammar, for pointing at it.
+fn first_use(grammar: &Grammar, terminal: TerminalId) -> Span {
+    grammar
+        .productions()
+        .iter()
+        .flat_map(|p| p.rhs().iter().zip(p.rhs_spans()))
+        .find(|(symbol, _)| **symbol == crate::ir::Symbol::Terminal(terminal))
+        .map_or(Span::new(0, 0), |(_, span)| *span)
+}
