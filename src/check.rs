@@ -1,9 +1,15 @@
 //! `chauffeur check FILE…`.
 
 use crate::output::{self, Failure};
-use chauffeur_grammar::{check, unreadable, SourceFile};
+use chauffeur_grammar::system::check_system;
+use chauffeur_grammar::{check, unreadable, Diagnostic, SourceFile};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// Whether a path names a system file rather than a grammar (by its `.toml` extension).
+pub fn is_system(path: &std::path::Path) -> bool {
+    path.extension().is_some_and(|e| e == "toml")
+}
 
 pub fn run(files: &[PathBuf], json: bool) -> Result<ExitCode, Failure> {
     let stdout = std::io::stdout();
@@ -12,25 +18,38 @@ pub fn run(files: &[PathBuf], json: bool) -> Result<ExitCode, Failure> {
     let mut n_warnings = 0;
     let mut json_items = Vec::new();
     for path in files {
-        let (file, diagnostics) = match SourceFile::read(path) {
-            Ok(file) => {
-                let report = check(file);
-                (report.file().clone(), report.diagnostics().to_vec())
-            }
-            Err(error) => {
-                let (file, diagnostic) = unreadable(&path.display().to_string(), &error);
-                (file, vec![diagnostic])
+        let (file, diagnostics): (SourceFile, Vec<(SourceFile, Diagnostic)>) = if is_system(path) {
+            // A system: its own file and every grammar it names.
+            let report = check_system(path);
+            let file = SourceFile::new(path.display().to_string(), "");
+            (file, report.diagnostics().to_vec())
+        } else {
+            match SourceFile::read(path) {
+                Ok(file) => {
+                    let report = check(file);
+                    let file = report.file().clone();
+                    let diagnostics = report
+                        .diagnostics()
+                        .iter()
+                        .map(|d| (file.clone(), d.clone()))
+                        .collect();
+                    (file, diagnostics)
+                }
+                Err(error) => {
+                    let (file, diagnostic) = unreadable(&path.display().to_string(), &error);
+                    (file.clone(), vec![(file, diagnostic)])
+                }
             }
         };
-        for diagnostic in &diagnostics {
+        for (file, diagnostic) in &diagnostics {
             match diagnostic.severity() {
                 chauffeur_grammar::Severity::Error => n_errors += 1,
                 chauffeur_grammar::Severity::Warning => n_warnings += 1,
             }
             if json {
-                json_items.push(diagnostic.to_json(&file));
+                json_items.push(diagnostic.to_json(file));
             } else {
-                output::line(&mut out, &format!("{}\n", diagnostic.render(&file)))?;
+                output::line(&mut out, &format!("{}\n", diagnostic.render(file)))?;
             }
         }
         if !json && diagnostics.is_empty() {

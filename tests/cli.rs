@@ -341,3 +341,51 @@ fn states_counts_and_draws_the_graph() {
         "{stdout}"
     );
 }
+
+#[test]
+fn systems_check_and_generate() {
+    let out = chauffeur(&["check", "grammar/testdata/systems/lever.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stdout));
+    assert_lines!(
+        text(&out.stdout),
+        ["grammar/testdata/systems/lever.toml: ok"]
+    );
+    let out = chauffeur(&[
+        "generate",
+        "grammar/testdata/systems/lever.toml",
+        "--policy",
+        "first",
+        "--commands",
+        "Reverse ShiftTo1 Done",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_lines!(
+        text(&out.stdout),
+        [
+            r#"{"command":"Reverse","accepted":false,"reason":"refused by a component","component":"lever","refused":"lever.ToR","dispatched":[],"emitted":[]}"#,
+            r#"{"command":"ShiftTo1","accepted":true,"dispatched":["clutch.ClutchIn","WorkWithLever","wheel.Break","lever.To1","StopWorkWithLever","clutch.ClutchOut"],"emitted":["clutch.LFC","clutch.CDN","lever.PLV","wheel.PL1","wheel.BRK","lever.X12","lever.NF","wheel.LR","lever.RLV","clutch.CUP","clutch.LFO"]}"#,
+            r#"{"command":"Done","accepted":true,"dispatched":["wheel.Finish"],"emitted":["wheel.FIN"]}"#,
+            r#"{"end":true,"complete":true,"dispatched":[],"emitted":[]}"#,
+        ]
+    );
+}
+
+#[test]
+fn a_broken_system_names_the_file_of_each_error() {
+    let out = chauffeur(&["check", "tests/fixtures/broken_system.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("tests/fixtures/broken_system.toml:6:18: error: component `wheel` shares `WorkWithLever`, but its grammar has no such command [G032]"), "{stdout}");
+    assert!(
+        stdout.contains("tests/fixtures/cycle.cfg:3:10: error: unbounded run of terminals"),
+        "{stdout}"
+    );
+    let generate = chauffeur(&[
+        "generate",
+        "tests/fixtures/broken_system.toml",
+        "--commands",
+        "x",
+    ]);
+    assert_eq!(generate.status.code(), Some(1));
+    assert!(generate.stdout.is_empty());
+}
