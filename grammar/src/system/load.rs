@@ -13,6 +13,7 @@ use toml::Spanned;
 #[serde(deny_unknown_fields)]
 struct SystemFile {
     central: Option<Spanned<String>>,
+    bindings: Option<Spanned<String>>,
     #[serde(default)]
     component: Vec<ComponentEntry>,
     #[serde(default)]
@@ -69,6 +70,9 @@ pub struct System {
     pub(crate) command_names: Vec<String>,
     /// For the central grammar: each terminal's system command name.
     pub(crate) dispatch: Vec<String>,
+    /// The bindings file the system names, resolved against the system file's folder, with
+    /// the system file and the span that names it (for errors).
+    pub(crate) bindings: Option<(PathBuf, SourceFile, Span)>,
 }
 
 impl System {
@@ -80,6 +84,30 @@ impl System {
     /// The components, in file order.
     pub fn components(&self) -> &[Component] {
         &self.components
+    }
+
+    /// The bindings file the system names (`bindings = "…"`), resolved against the system
+    /// file's folder. The grammar layer only carries the path; the interpreter reads it.
+    pub fn bindings_path(&self) -> Option<&Path> {
+        self.bindings.as_ref().map(|(path, _, _)| path.as_path())
+    }
+
+    /// Where the system file names its bindings: the file and the span, for errors.
+    pub fn bindings_origin(&self) -> Option<(&SourceFile, Span)> {
+        self.bindings.as_ref().map(|(_, file, span)| (file, *span))
+    }
+
+    /// Every terminal of every component, qualified (`wheel.PL1`), with its component and id,
+    /// in component order.
+    pub fn qualified_terminals(&self) -> Vec<(String, usize, TerminalId)> {
+        let mut out = Vec::new();
+        for (idx, component) in self.components.iter().enumerate() {
+            for t in 0..component.grammar.n_terminals() {
+                let id = TerminalId::new(t);
+                out.push((self.qualified_terminal(idx, id), idx, id));
+            }
+        }
+        out
     }
 
     /// The central grammar, if there is one.
@@ -423,7 +451,12 @@ pub fn check_system_source(file: SourceFile, base: &Path) -> SystemReport {
         }
     }
 
+    let bindings = parsed
+        .bindings
+        .as_ref()
+        .map(|b| (base.join(b.get_ref()), file.clone(), span(b.span())));
     let system = (!failed).then(|| System {
+        bindings,
         path: file.path().to_string(),
         components,
         central,

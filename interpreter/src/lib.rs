@@ -1,0 +1,21 @@
+//! The interpreter layer of chauffeur: what terminals do, when, and whether they may.
+//!
+//! - [`binding`]: terminal bindings (limb, control, action, duration), loaded and checked
+//!   against a grammar system;
+//! - [`schedule`]: packing a reaction's terminals into ticks with synchronized groups
+//!   (SPEC §1.3);
+//! - [`model`]: the discrete cockpit model that referees every terminal.
+//!
+//! The interpreter parses no grammar (it takes a loaded [`System`](chauffeur_grammar::system::System)
+//! and qualified terminal names) and reaches no physics: the plant comes in through a trait in a
+//! later issue.
+
+#![warn(missing_docs)]
+
+pub mod binding;
+pub mod model;
+pub mod schedule;
+
+pub use binding::{load_bindings, Action, Binding, BindingSet, Control, Limb};
+pub use model::{CockpitModel, ModelConfig, Violation, ViolationKind};
+pub use schedule::{schedule, SyncGroup, Tick};

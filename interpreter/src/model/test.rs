@@ -1,0 +1,248 @@
+//! The model's rules, each shown firing on a hand-built terminal sequence, and a clean
+//! sequence showing none fires without cause.
+
+use super::*;
+use crate::binding::{Action, Binding, Control, HandbrakeMove, LeverMove, Limb};
+
+fn bind(terminal: &str, limb: Limb, control: Control, action: Action) -> Binding {
+    Binding {
+        terminal: terminal.to_string(),
+        limb: Some(limb),
+        control,
+        action,
+        duration_s: 0.5,
+    }
+}
+
+fn grab(terminal: &str, limb: Limb, control: Control) -> Binding {
+    bind(
+        terminal,
+        limb,
+        control,
+        Action::Grab {
+            point: "P".into(),
+            rim_angle_deg: None,
+        },
+    )
+}
+
+fn release(terminal: &str, limb: Limb, control: Control) -> Binding {
+    bind(terminal, limb, control, Action::Release)
+}
+
+fn turn(terminal: &str, limb: Limb, arc_deg: f64) -> Binding {
+    bind(terminal, limb, Control::Wheel, Action::Turn { arc_deg })
+}
+
+fn lever(terminal: &str, motion: LeverMove) -> Binding {
+    bind(
+        terminal,
+        Limb::RightHand,
+        Control::GearLever,
+        Action::Lever(motion),
+    )
+}
+
+fn clutch_to(terminal: &str, to: f64) -> Binding {
+    bind(
+        terminal,
+        Limb::LeftFoot,
+        Control::Clutch,
+        Action::Press {
+            travel_step: None,
+            travel_to: Some(to),
+        },
+    )
+}
+
+/// Applies each tick in turn; returns (terminal, kind) of every violation.
+fn run(model: &mut CockpitModel, ticks: &[Vec<&Binding>]) -> Vec<(String, ViolationKind)> {
+    ticks
+        .iter()
+        .flat_map(|tick| model.apply_tick(tick))
+        .map(|v| (v.terminal, v.kind))
+        .collect()
+}
+
+#[test]
+fn a_limb_conflict_is_reported_exactly() {
+    let pr1 = grab("wheel.PR1", Limb::RightHand, Control::Wheel);
+    let plv = grab("lever.PLV", Limb::RightHand, Control::GearLever);
+    let mut model = CockpitModel::default();
+    assert!(model.apply_tick(&[&pr1]).is_empty());
+    let violations = model.apply_tick(&[&plv]);
+    assert_eq!(
+        violations,
+        [Violation {
+            kind: ViolationKind::LimbOnTwoControls,
+            terminal: "lever.PLV".into(),
+            message: "right_hand grabs the gear_lever while it holds the wheel".into(),
+        }]
+    );
+    // The refused grab leaves the hand on the wheel.
+    assert!(matches!(
+        model.hold(Limb::RightHand),
+        Hold::On {
+            control: Control::Wheel,
+            ..
+        }
+    ));
+    assert_eq!(
+        model.apply_tick(&[&pr1])[0].kind,
+        ViolationKind::AlreadyHolding
+    );
+}
+
+#[test]
+fn every_rule_fires_where_it_should() {
+    let pl1 = grab("wheel.PL1", Limb::LeftHand, Control::Wheel);
+    let pr1 = grab("wheel.PR1", Limb::RightHand, Control::Wheel);
+    let lwl = turn("wheel.LWL", Limb::LeftHand, 15.0);
+    let rwl = turn("wheel.RWL", Limb::RightHand, 15.0);
+    let rwl_big = turn("wheel.RWL", Limb::RightHand, 30.0);
+    let lr = release("wheel.LR", Limb::LeftHand, Control::Wheel);
+    let plv = grab("lever.PLV", Limb::RightHand, Control::GearLever);
+    let x12 = lever("lever.X12", LeverMove::Gate(0));
+    let nf = lever("lever.NF", LeverMove::Forward);
+    let x34 = lever("lever.X34", LeverMove::Gate(1));
+    let gn = lever("lever.GN", LeverMove::NeutralPlane);
+    let lfc = grab("clutch.LFC", Limb::LeftFoot, Control::Clutch);
+    let cdn = clutch_to("clutch.CDN", 1.0);
+    let rfa = grab("accelerator.RFA", Limb::RightFoot, Control::Accelerator);
+    let bp = bind(
+        "brake.BP",
+        Limb::RightFoot,
+        Control::Brake,
+        Action::Press {
+            travel_step: Some(0.333),
+            travel_to: None,
+        },
+    );
+    let ap = bind(
+        "accelerator.AP",
+        Limb::RightFoot,
+        Control::Accelerator,
+        Action::Press {
+            travel_step: Some(0.334),
+            travel_to: None,
+        },
+    );
+    let phb = grab("handbrake.PHB", Limb::LeftHand, Control::Handbrake);
+    let hbd = bind(
+        "handbrake.HBD",
+        Limb::LeftHand,
+        Control::Handbrake,
+        Action::Handbrake(HandbrakeMove::Down),
+    );
+    use ViolationKind::*;
+    let table: Vec<(&str, Vec<Vec<&Binding>>, Vec<(&str, ViolationKind)>)> = vec![
+        (
+            "release without holding",
+            vec![vec![&lr]],
+            vec![("wheel.LR", NotHolding)],
+        ),
+        (
+            "turn without holding",
+            vec![vec![&lwl]],
+            vec![("wheel.LWL", NotHolding)],
+        ),
+        (
+            "one hand turns, the other holds",
+            vec![vec![&pl1, &pr1], vec![&lwl]],
+            vec![("wheel.LWL", Unsynchronized)],
+        ),
+        (
+            "two hands disagree",
+            vec![vec![&pl1, &pr1], vec![&lwl, &rwl_big]],
+            vec![("wheel.RWL", Unsynchronized)],
+        ),
+        (
+            "two hands together",
+            vec![vec![&pl1, &pr1], vec![&lwl, &rwl]],
+            vec![],
+        ),
+        (
+            "gear without clutch",
+            vec![vec![&plv], vec![&x12], vec![&nf]],
+            vec![("lever.NF", GearWithoutClutch)],
+        ),
+        (
+            "gear with clutch",
+            vec![vec![&lfc, &plv], vec![&cdn, &x12], vec![&nf]],
+            vec![],
+        ),
+        (
+            "across while in gear",
+            vec![vec![&lfc, &plv], vec![&cdn, &x12], vec![&nf], vec![&x34]],
+            vec![("lever.X34", OutOfRange)],
+        ),
+        (
+            "out of gear twice",
+            vec![vec![&lfc, &plv], vec![&cdn, &gn]],
+            vec![("lever.GN", OutOfRange)],
+        ),
+        (
+            "brake pressed by the foot on the accelerator",
+            vec![vec![&rfa], vec![&bp]],
+            vec![("brake.BP", PedalsSameFoot)],
+        ),
+        (
+            "accelerator beyond full travel",
+            vec![vec![&rfa], vec![&ap], vec![&ap], vec![&ap], vec![&ap]],
+            vec![("accelerator.AP", OutOfRange)],
+        ),
+        (
+            "handbrake down without the button",
+            vec![vec![&phb], vec![&hbd]],
+            vec![("handbrake.HBD", OutOfRange)],
+        ),
+    ];
+    for (name, ticks, expected) in table {
+        let mut model = CockpitModel::default();
+        let got = run(&mut model, &ticks);
+        let expected: Vec<(String, ViolationKind)> = expected
+            .into_iter()
+            .map(|(t, k)| (t.to_string(), k))
+            .collect();
+        assert_eq!(got, expected, "{name}");
+    }
+}
+
+#[test]
+fn the_wheel_stops_at_its_lock() {
+    let pl1 = grab("wheel.PL1", Limb::LeftHand, Control::Wheel);
+    let big = turn("wheel.LWL", Limb::LeftHand, 200.0);
+    let mut model = CockpitModel::default();
+    model.apply_tick(&[&pl1]);
+    assert!(model.apply_tick(&[&big]).is_empty());
+    assert!(model.apply_tick(&[&big]).is_empty());
+    let violations = model.apply_tick(&[&big]);
+    assert_eq!(violations[0].kind, ViolationKind::OutOfRange);
+    assert_eq!(
+        violations[0].message,
+        "the wheel would turn to 600.0°, beyond its lock at ±540.0°"
+    );
+    assert_eq!(model.wheel_angle_deg(), 540.0);
+}
+
+#[test]
+fn releasing_a_pedal_lets_it_spring_back_and_the_gear_is_read_off() {
+    let rfa = grab("accelerator.RFA", Limb::RightFoot, Control::Accelerator);
+    let ap = bind(
+        "accelerator.AP",
+        Limb::RightFoot,
+        Control::Accelerator,
+        Action::Press {
+            travel_step: Some(0.5),
+            travel_to: None,
+        },
+    );
+    let afo = release("accelerator.AFO", Limb::RightFoot, Control::Accelerator);
+    let mut model = CockpitModel::default();
+    run(&mut model, &[vec![&rfa], vec![&ap]]);
+    assert_eq!(model.travel(Control::Accelerator), 0.5);
+    run(&mut model, &[vec![&afo]]);
+    assert_eq!(model.travel(Control::Accelerator), 0.0);
+    assert_eq!(model.gear(), "N");
+    assert!(model.handbrake_on());
+}
