@@ -55,6 +55,9 @@ fn clutch_to(terminal: &str, to: f64) -> Binding {
     )
 }
 
+/// A named sequence of ticks and the violations it must raise.
+type Case<'a> = (&'a str, Vec<Vec<&'a Binding>>, Vec<(&'a str, ViolationKind)>);
+
 /// Applies each tick in turn; returns (terminal, kind) of every violation.
 fn run(model: &mut CockpitModel, ticks: &[Vec<&Binding>]) -> Vec<(String, ViolationKind)> {
     ticks
@@ -135,7 +138,7 @@ fn every_rule_fires_where_it_should() {
         Action::Handbrake(HandbrakeMove::Down),
     );
     use ViolationKind::*;
-    let table: Vec<(&str, Vec<Vec<&Binding>>, Vec<(&str, ViolationKind)>)> = vec![
+    let table: Vec<Case<'_>> = vec![
         (
             "release without holding",
             vec![vec![&lr]],
