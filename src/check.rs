@@ -22,7 +22,13 @@ pub fn run(files: &[PathBuf], json: bool) -> Result<ExitCode, Failure> {
             // A system: its own file and every grammar it names.
             let report = check_system(path);
             let file = SourceFile::new(path.display().to_string(), "");
-            (file, report.diagnostics().to_vec())
+            let mut diagnostics = report.diagnostics().to_vec();
+            if let Some(system) = report.system() {
+                if let Err(found) = crate::bindings::check_for(system) {
+                    diagnostics.extend(found);
+                }
+            }
+            (file, diagnostics)
         } else {
             match SourceFile::read(path) {
                 Ok(file) => {

@@ -2,19 +2,69 @@
 
 use crate::output::{self, json_string, json_strings, Failure};
 use chauffeur_grammar::generator::{
-    ChoicePolicy, Config, FirstPolicy, Generator, IgnoreReason, RandomPolicy, DEFAULT_SEED,
+    ChoicePolicy, Config, FirstPolicy, Generator, IgnoreReason, RandomPolicy, ScriptedPolicy,
+    DEFAULT_SEED,
 };
 use chauffeur_grammar::system::{check_system, SystemGenerator, SystemIgnore, SystemReaction};
+use chauffeur_interpreter::{CockpitModel, Referee};
 use std::io::BufRead;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// Which choice policy.
+pub enum PolicyKind {
+    Random,
+    First,
+    Scripted,
+}
+
 pub struct Settings {
-    pub file: PathBuf,
-    pub seed: Option<u64>,
-    pub config: Config,
-    pub first_policy: bool,
-    pub commands: Option<String>,
+    file: PathBuf,
+    seed: Option<u64>,
+    config: Config,
+    policy: PolicyKind,
+    choices: Vec<usize>,
+    commands: Option<String>,
+}
+
+impl Settings {
+    /// Resolves the raw flags: `--choices` must be indices and goes with `--policy scripted`.
+    pub fn new(
+        file: PathBuf,
+        seed: Option<u64>,
+        config: Config,
+        policy: PolicyKind,
+        choices: Option<String>,
+        commands: Option<String>,
+    ) -> Result<Settings, Failure> {
+        let choices = match (&policy, choices) {
+            (PolicyKind::Scripted, Some(text)) => text
+                .split_whitespace()
+                .map(|c| {
+                    c.parse::<usize>().map_err(|_| {
+                        Failure::Message(format!(
+                            "--choices takes option indices separated by spaces, found `{c}`"
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            (PolicyKind::Scripted, None) => Vec::new(),
+            (_, Some(_)) => {
+                return Err(Failure::Message(
+                    "--choices goes with --policy scripted; consider adding it".into(),
+                ))
+            }
+            (_, None) => Vec::new(),
+        };
+        Ok(Settings {
+            file,
+            seed,
+            config,
+            policy,
+            choices,
+            commands,
+        })
+    }
 }
 
 /// Loads a grammar for running, printing its warnings to standard error.
@@ -42,14 +92,16 @@ pub fn load(path: &std::path::Path) -> Result<chauffeur_grammar::Grammar, Failur
 }
 
 fn policy(settings: &Settings) -> Box<dyn ChoicePolicy> {
-    if settings.first_policy {
-        Box::new(FirstPolicy)
-    } else {
-        let seed = settings.seed.unwrap_or_else(|| {
-            eprintln!("chauffeur: random policy with the default seed {DEFAULT_SEED} (choose one with --seed N)");
-            DEFAULT_SEED
-        });
-        Box::new(RandomPolicy::new(seed))
+    match settings.policy {
+        PolicyKind::First => Box::new(FirstPolicy),
+        PolicyKind::Scripted => Box::new(ScriptedPolicy::new(settings.choices.clone())),
+        PolicyKind::Random => {
+            let seed = settings.seed.unwrap_or_else(|| {
+                eprintln!("chauffeur: random policy with the default seed {DEFAULT_SEED} (choose one with --seed N)");
+                DEFAULT_SEED
+            });
+            Box::new(RandomPolicy::new(seed))
+        }
     }
 }
 
@@ -155,18 +207,48 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
             )));
         }
     };
+    let bindings = crate::bindings::load_for(&system)?;
+    let mut referee = bindings
+        .as_ref()
+        .map(|b| Referee::new(b, CockpitModel::default()));
     let policy = policy(&settings);
     let mut generator = SystemGenerator::new(&system, settings.config.clone(), policy)
         .map_err(|e| Failure::Message(e.to_string()))?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let emitted = |reaction: &SystemReaction| {
-        let names: Vec<String> = reaction
+    let names = |reaction: &SystemReaction| -> Vec<String> {
+        reaction
             .emitted()
             .iter()
             .map(|&(c, t)| system.qualified_terminal(c, t))
+            .collect()
+    };
+    // With bindings: the ticks of the reaction and what the model says of them.
+    let mut refereed = |emitted: &[String]| -> Result<String, Failure> {
+        let Some(referee) = referee.as_mut() else {
+            return Ok(String::new());
+        };
+        let (ticks, violations) = referee.apply(emitted).map_err(Failure::Message)?;
+        let ticks: Vec<String> = ticks
+            .iter()
+            .map(|t| json_strings(t.terminals.iter().map(String::as_str)))
             .collect();
-        json_strings(names.iter().map(String::as_str))
+        let mut out = format!(",\"ticks\":[{}]", ticks.join(","));
+        if !violations.is_empty() {
+            let items: Vec<String> = violations
+                .iter()
+                .map(|v| {
+                    format!(
+                        "{{\"kind\":{},\"terminal\":{},\"message\":{}}}",
+                        json_string(v.kind.as_str()),
+                        json_string(&v.terminal),
+                        json_string(&v.message)
+                    )
+                })
+                .collect();
+            out.push_str(&format!(",\"violations\":[{}]", items.join(",")));
+        }
+        Ok(out)
     };
     let dispatched =
         |reaction: &SystemReaction| json_strings(reaction.dispatched().iter().map(String::as_str));
@@ -175,12 +257,16 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
             .react(command)
             .map_err(|e| Failure::Message(format!("on command `{command}`: {e}")))?;
         let line = match reaction.reason() {
-            None => format!(
-                "{{\"command\":{},\"accepted\":true,\"dispatched\":{},\"emitted\":{}}}",
-                json_string(command),
-                dispatched(&reaction),
-                emitted(&reaction)
-            ),
+            None => {
+                let emitted = names(&reaction);
+                format!(
+                    "{{\"command\":{},\"accepted\":true,\"dispatched\":{},\"emitted\":{}{}}}",
+                    json_string(command),
+                    dispatched(&reaction),
+                    json_strings(emitted.iter().map(String::as_str)),
+                    refereed(&emitted)?
+                )
+            }
             Some(reason) => {
                 let detail = match reason {
                     SystemIgnore::UnknownCommand => String::new(),
@@ -207,13 +293,15 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
     let ending = generator
         .finish()
         .map_err(|e| Failure::Message(format!("at end of input: {e}")))?;
+    let emitted = names(&ending);
+    let refereed = refereed(&emitted)?;
     output::line(
         &mut out,
         &format!(
-            "{{\"end\":true,\"complete\":{},\"dispatched\":{},\"emitted\":{}}}",
+            "{{\"end\":true,\"complete\":{},\"dispatched\":{},\"emitted\":{}{refereed}}}",
             ending.complete(),
             dispatched(&ending),
-            emitted(&ending)
+            json_strings(emitted.iter().map(String::as_str)),
         ),
     )?;
     Ok(ExitCode::SUCCESS)

@@ -4,10 +4,12 @@
 //! Exit codes: 0 success; 1 the input has errors (a grammar that does not check, a generator
 //! bound exceeded); 2 usage errors (bad flags), as clap reports them.
 
+mod bindings;
 mod check;
 mod generate;
 mod output;
 mod states;
+mod verify;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -55,9 +57,30 @@ enum Command {
         /// How to choose between triples.
         #[arg(long, value_enum, default_value_t = PolicyArg::Random)]
         policy: PolicyArg,
+        /// With `--policy scripted`: the option to take at each choice, in order (then the
+        /// first), as `chauffeur verify` prints them.
+        #[arg(long)]
+        choices: Option<String>,
         /// The commands, separated by spaces (instead of standard input).
         #[arg(long)]
         commands: Option<String>,
+        #[command(flatten)]
+        limits: Limits,
+    },
+    /// Verify a grammar system exhaustively against the discrete cockpit model.
+    ///
+    /// Explores every state of the grammars and the model under every planner command and
+    /// every choice, and reports model violations (with a shortest counterexample), deadlocks
+    /// and commands never accepted. Exit 0 clean, 1 findings.
+    Verify {
+        /// The system file (`.toml`), which must name its bindings.
+        system: PathBuf,
+        /// Stop after this many states (the report then says it is not exhaustive).
+        #[arg(long, default_value_t = 1_000_000)]
+        max_states: usize,
+        /// When terminals are emitted.
+        #[arg(long, value_enum, default_value_t = ModeArg::Eager)]
+        mode: ModeArg,
         #[command(flatten)]
         limits: Limits,
     },
@@ -110,6 +133,7 @@ enum ModeArg {
 enum PolicyArg {
     Random,
     First,
+    Scripted,
 }
 
 impl ModeArg {
@@ -136,15 +160,28 @@ fn main() -> ExitCode {
             seed,
             mode,
             policy,
+            choices,
             commands,
             limits,
-        } => generate::run(generate::Settings {
+        } => generate::Settings::new(
             file,
             seed,
-            config: mode.config(&limits),
-            first_policy: matches!(policy, PolicyArg::First),
+            mode.config(&limits),
+            match policy {
+                PolicyArg::Random => generate::PolicyKind::Random,
+                PolicyArg::First => generate::PolicyKind::First,
+                PolicyArg::Scripted => generate::PolicyKind::Scripted,
+            },
+            choices,
             commands,
-        }),
+        )
+        .and_then(generate::run),
+        Command::Verify {
+            system,
+            max_states,
+            mode,
+            limits,
+        } => verify::run(&system, max_states, mode.config(&limits)),
         Command::States {
             file,
             max,

@@ -4,7 +4,9 @@
 //!   against a grammar system;
 //! - [`schedule`]: packing a reaction's terminals into ticks with synchronized groups
 //!   (SPEC §1.3);
-//! - [`model`]: the discrete cockpit model that referees every terminal.
+//! - [`model`]: the discrete cockpit model that referees every terminal;
+//! - [`referee`]: bindings + model, fed one reaction at a time;
+//! - [`verify`]: exhaustive exploration of a system against the model.
 //!
 //! The interpreter parses no grammar (it takes a loaded [`System`](chauffeur_grammar::system::System)
 //! and qualified terminal names) and reaches no physics: the plant comes in through a trait in a
@@ -14,8 +16,12 @@
 
 pub mod binding;
 pub mod model;
+pub mod referee;
 pub mod schedule;
+pub mod verify;
 
 pub use binding::{load_bindings, Action, Binding, BindingSet, Control, Limb};
 pub use model::{CockpitModel, ModelConfig, Violation, ViolationKind};
+pub use referee::Referee;
 pub use schedule::{schedule, SyncGroup, Tick};
+pub use verify::{verify, Finding, Path, Report, VerifyConfig};

@@ -17,12 +17,14 @@ use crate::ir::{Grammar, NonterminalId, Symbol, TerminalId};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::sync::Arc;
 
-/// An interned state of a [`Cache`].
+/// An interned generator state. Meaningful only with the generator that made it (and only
+/// until its cache is cleared); a search keeps them in snapshots to come back to a state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub(crate) struct StateId(u32);
+pub struct StateId(u32);
 
 impl StateId {
-    pub(crate) fn as_usize(self) -> usize {
+    /// The index, for tables.
+    pub fn as_usize(self) -> usize {
         self.0 as usize
     }
 }

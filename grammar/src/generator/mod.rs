@@ -36,8 +36,9 @@ mod error;
 mod form;
 mod policy;
 
+pub(crate) use cache::Cache;
 pub use cache::CacheStats;
-pub(crate) use cache::{Cache, StateId};
+pub use cache::StateId;
 pub use engine::{Config, Ending, Generator, IgnoreReason, Mode, Reaction, Triple};
 pub use error::GenerateError;
-pub use policy::{Choice, ChoicePolicy, FirstPolicy, RandomPolicy, DEFAULT_SEED};
+pub use policy::{Choice, ChoicePolicy, FirstPolicy, RandomPolicy, ScriptedPolicy, DEFAULT_SEED};

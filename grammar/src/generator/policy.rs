@@ -134,3 +134,50 @@ impl ChoicePolicy for RandomPolicy {
         self.rng.random_range(0..choice.len())
     }
 }
+
+/// Follows a script of choices, then the first option; records every choice it was asked for.
+///
+/// The script is a list of option indices, used one per choice (only choices between two or
+/// more options count). This replays a run exactly — `chauffeur verify` prints counterexamples
+/// as a command stream plus such a script (`--policy scripted --choices "1 0 2"`) — and lets a
+/// search walk every branch. An index beyond the options of its choice is clamped to the last.
+#[derive(Clone, Debug, Default)]
+pub struct ScriptedPolicy {
+    script: Vec<usize>,
+    next: usize,
+    made: Vec<(usize, usize)>,
+}
+
+impl ScriptedPolicy {
+    /// A policy that plays `script`.
+    pub fn new(script: Vec<usize>) -> ScriptedPolicy {
+        ScriptedPolicy {
+            script,
+            next: 0,
+            made: Vec::new(),
+        }
+    }
+
+    /// Starts over with another script, forgetting the choices made.
+    pub fn reset(&mut self, script: &[usize]) {
+        self.script.clear();
+        self.script.extend_from_slice(script);
+        self.next = 0;
+        self.made.clear();
+    }
+
+    /// The choices made so far: (index chosen, number of options), in order.
+    pub fn made(&self) -> &[(usize, usize)] {
+        &self.made
+    }
+}
+
+impl ChoicePolicy for ScriptedPolicy {
+    fn choose(&mut self, choice: &Choice<'_>) -> usize {
+        let wanted = self.script.get(self.next).copied().unwrap_or(0);
+        let chosen = wanted.min(choice.len().saturating_sub(1));
+        self.next += 1;
+        self.made.push((chosen, choice.len()));
+        chosen
+    }
+}

@@ -79,6 +79,14 @@ struct Part {
     state: StateId,
 }
 
+/// Where a [`SystemGenerator`] is: the state of every grammar. A value to come back to with
+/// [`SystemGenerator::restore`] (only on the generator that made it).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct SystemState {
+    central: Option<StateId>,
+    parts: Vec<StateId>,
+}
+
 /// The generator of a [`System`]: one interned state per grammar, one policy for every choice.
 ///
 /// With a central grammar, a planner command is a central command: among its central triples
@@ -126,6 +134,44 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
     /// The system.
     pub fn system(&self) -> &'s System {
         self.system
+    }
+
+    /// The policy, e.g. to reset a scripted one.
+    pub fn policy_mut(&mut self) -> &mut P {
+        &mut self.policy
+    }
+
+    /// Where every grammar is now.
+    pub fn snapshot(&self) -> SystemState {
+        SystemState {
+            central: self.central.as_ref().map(|c| c.state),
+            parts: self.current_states(),
+        }
+    }
+
+    /// Goes back to a snapshot of this generator. Its caches never clear while a search runs
+    /// if [`Config::cache_limit_bytes`] is large enough; a snapshot taken before a clear is
+    /// meaningless after it.
+    pub fn restore(&mut self, state: &SystemState) {
+        if let (Some(central), Some(id)) = (&mut self.central, state.central) {
+            central.state = id;
+        }
+        for (part, &id) in self.parts.iter_mut().zip(&state.parts) {
+            part.state = id;
+        }
+    }
+
+    /// The planner commands of the system: central commands, or without a central grammar
+    /// every component command by system name.
+    pub fn planner_commands(&self) -> Vec<String> {
+        match &self.system.central {
+            Some(grammar) => grammar
+                .commands()
+                .iter()
+                .map(|&c| grammar.nonterminal_name(c).to_string())
+                .collect(),
+            None => self.system.command_names.clone(),
+        }
     }
 
     fn ignored(reason: SystemIgnore) -> SystemReaction {

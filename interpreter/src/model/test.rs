@@ -56,7 +56,11 @@ fn clutch_to(terminal: &str, to: f64) -> Binding {
 }
 
 /// A named sequence of ticks and the violations it must raise.
-type Case<'a> = (&'a str, Vec<Vec<&'a Binding>>, Vec<(&'a str, ViolationKind)>);
+type Case<'a> = (
+    &'a str,
+    Vec<Vec<&'a Binding>>,
+    Vec<(&'a str, ViolationKind)>,
+);
 
 /// Applies each tick in turn; returns (terminal, kind) of every violation.
 fn run(model: &mut CockpitModel, ticks: &[Vec<&Binding>]) -> Vec<(String, ViolationKind)> {
