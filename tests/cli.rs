@@ -389,3 +389,66 @@ fn a_broken_system_names_the_file_of_each_error() {
     assert_eq!(generate.status.code(), Some(1));
     assert!(generate.stdout.is_empty());
 }
+
+#[test]
+fn verify_reports_clean_or_a_counterexample_that_generate_reproduces() {
+    let clean = chauffeur(&["verify", "scenarios/systems/cockpit.toml"]);
+    assert_eq!(clean.status.code(), Some(0), "{}", text(&clean.stdout));
+    let stdout = text(&clean.stdout);
+    assert!(stdout.contains("; exhaustive\n"), "{stdout}");
+    assert!(
+        stdout.contains("violations: none\ndeadlocks: none\ntask commands never accepted: none\n"),
+        "{stdout}"
+    );
+
+    let broken = chauffeur(&["verify", "grammar/testdata/systems/broken_cockpit.toml"]);
+    assert_eq!(broken.status.code(), Some(1));
+    let stdout = text(&broken.stdout);
+    let line = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("violation: limb_on_two_controls at lever.PLV"))
+        .nth(1)
+        .expect("a reproduce line after the violation");
+    let command = line
+        .trim()
+        .strip_prefix("reproduce: chauffeur ")
+        .expect("a chauffeur command");
+    // Split the printed command line like a shell would (quoted arguments).
+    let mut args = Vec::new();
+    let mut rest = command;
+    while let Some(start) = rest.find(|c: char| !c.is_whitespace()) {
+        rest = &rest[start..];
+        if let Some(quoted) = rest.strip_prefix('"') {
+            let end = quoted.find('"').expect("closing quote");
+            args.push(quoted[..end].to_string());
+            rest = &quoted[end + 1..];
+        } else {
+            let end = rest.find(char::is_whitespace).unwrap_or(rest.len());
+            args.push(rest[..end].to_string());
+            rest = &rest[end..];
+        }
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let replay = chauffeur(&args);
+    assert_eq!(replay.status.code(), Some(0), "{}", text(&replay.stderr));
+    assert!(
+        text(&replay.stdout).contains(r#"{"kind":"limb_on_two_controls","terminal":"lever.PLV","message":"right_hand grabs the gear_lever while it holds the wheel"}"#),
+        "{}",
+        text(&replay.stdout)
+    );
+}
+
+#[test]
+fn bindings_errors_name_the_file_and_position() {
+    let out = chauffeur(&["check", "tests/fixtures/bad_bindings_system.toml"]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = text(&out.stdout);
+    for expected in [
+        "tests/fixtures/bad_bindings.toml:4:11: error: unknown control `steering` [G040]",
+        "tests/fixtures/bad_bindings.toml:9:12: error: binding for `clutch.XYZ`, which is not a terminal of the system [G042]",
+        "tests/fixtures/bad_bindings.toml:16:12: error: `clutch.LFC` is bound twice [G042]",
+        "error: terminal `clutch.CDN` has no binding [G041]",
+    ] {
+        assert!(stdout.contains(expected), "missing `{expected}` in\n{stdout}");
+    }
+}

@@ -38,12 +38,27 @@ impl SystemIgnore {
     }
 }
 
+/// One component's part of a reaction: the command it got (none for its end-of-input flush),
+/// the chosen triple's T and, in eager mode, the forced terminals after it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DispatchStep {
+    /// Index of the component.
+    pub component: usize,
+    /// The component command, or `None` for the flush at end of input.
+    pub command: Option<NonterminalId>,
+    /// The terminals before the command (the triple's T).
+    pub terminals: Vec<TerminalId>,
+    /// The terminals forced right after it (eager mode).
+    pub forced: Vec<TerminalId>,
+}
+
 /// What the system did with one planner command (or at end of input).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SystemReaction {
     ignored: Option<SystemIgnore>,
     dispatched: Vec<String>,
     emitted: Vec<(usize, TerminalId)>,
+    steps: Vec<DispatchStep>,
     complete: bool,
 }
 
@@ -68,6 +83,11 @@ impl SystemReaction {
         &self.emitted
     }
 
+    /// Each component's part, in dispatch order: what the per-component generators did.
+    pub fn steps(&self) -> &[DispatchStep] {
+        &self.steps
+    }
+
     /// At end of input: whether every grammar could finish.
     pub fn complete(&self) -> bool {
         self.complete
@@ -78,6 +98,9 @@ struct Part {
     cache: Cache,
     state: StateId,
 }
+
+/// What carrying out a dispatch emitted, flat and per step.
+type Executed = (Vec<(usize, TerminalId)>, Vec<DispatchStep>);
 
 /// Where a [`SystemGenerator`] is: the state of every grammar. A value to come back to with
 /// [`SystemGenerator::restore`] (only on the generator that made it).
@@ -179,6 +202,7 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             ignored: Some(reason),
             dispatched: Vec::new(),
             emitted: Vec::new(),
+            steps: Vec::new(),
             complete: false,
         }
     }
@@ -256,8 +280,9 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
 
     /// Carries out steps known to be feasible, choosing at each one among the options that
     /// keep the rest feasible. Returns the emitted terminals.
-    fn execute(&mut self, steps: &[Target]) -> Result<Vec<(usize, TerminalId)>, GenerateError> {
+    fn execute(&mut self, steps: &[Target]) -> Result<Executed, GenerateError> {
         let mut emitted = Vec::new();
+        let mut done = Vec::with_capacity(steps.len());
         for (k, &target) in steps.iter().enumerate() {
             let state = self.parts[target.component].state;
             let Some((entry, n_options)) = self.entry(target, state) else {
@@ -283,9 +308,15 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             let (next, forced) = self.advance(Some(target.component), state, entry, option)?;
             emitted.extend(options[chosen].iter().map(|&t| (target.component, t)));
             emitted.extend(forced.iter().map(|&t| (target.component, t)));
+            done.push(DispatchStep {
+                component: target.component,
+                command: Some(target.command),
+                terminals: options[chosen].to_vec(),
+                forced: forced.to_vec(),
+            });
             self.parts[target.component].state = next;
         }
-        Ok(emitted)
+        Ok((emitted, done))
     }
 
     fn steps_of(&self, names: &[String]) -> Vec<Target> {
@@ -347,11 +378,12 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
                 if !self.feasible(&steps, 0, &mut self.current_states(), &mut refusal)? {
                     return Ok(Self::ignored(self.refusal(refusal, &steps)));
                 }
-                let emitted = self.execute(&steps)?;
+                let (emitted, steps) = self.execute(&steps)?;
                 Ok(SystemReaction {
                     ignored: None,
                     dispatched: vec![name],
                     emitted,
+                    steps,
                     complete: false,
                 })
             }
@@ -447,8 +479,8 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             .ok_or(GenerateError::internal("no central grammar"))?;
         let chosen = feasible[choose(&mut self.policy, grammar, Some(command), &offered)?];
         let (_, names, next) = &options[chosen];
-        let steps = self.steps_of(names);
-        let emitted = self.execute(&steps)?;
+        let targets = self.steps_of(names);
+        let (emitted, steps) = self.execute(&targets)?;
         if let Some(central) = &mut self.central {
             central.state = *next;
         }
@@ -456,6 +488,7 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             ignored: None,
             dispatched: names.clone(),
             emitted,
+            steps,
             complete: false,
         })
     }
@@ -487,6 +520,7 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             ignored: None,
             dispatched: Vec::new(),
             emitted: Vec::new(),
+            steps: Vec::new(),
             complete: true,
         };
         if let (Some(central), Some(grammar)) = (&mut self.central, &self.system.central) {
@@ -508,8 +542,8 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             }
             let offered: Vec<Arc<[TerminalId]>> = feasible.iter().map(|f| f.0.clone()).collect();
             let chosen = choose(&mut self.policy, grammar, None, &offered)?;
-            let (_, names, steps) = &feasible[chosen];
-            reaction.emitted = self.execute(steps)?;
+            let (_, names, targets) = &feasible[chosen];
+            (reaction.emitted, reaction.steps) = self.execute(targets)?;
             reaction.dispatched = names.clone();
         }
         for idx in 0..self.parts.len() {
@@ -524,10 +558,18 @@ impl<'s, P: ChoicePolicy> SystemGenerator<'s, P> {
             reaction
                 .emitted
                 .extend(finishes[chosen].iter().map(|&t| (idx, t)));
+            reaction.steps.push(DispatchStep {
+                component: idx,
+                command: None,
+                terminals: finishes[chosen].to_vec(),
+                forced: Vec::new(),
+            });
         }
         if !reaction.complete {
             // Nothing is emitted at an incomplete end, as for a single grammar.
             reaction.emitted.clear();
+            reaction.steps.clear();
+            reaction.dispatched.clear();
         }
         Ok(reaction)
     }

@@ -30,5 +30,5 @@
 mod dispatch;
 mod load;
 
-pub use dispatch::{SystemGenerator, SystemIgnore, SystemReaction, SystemState};
+pub use dispatch::{DispatchStep, SystemGenerator, SystemIgnore, SystemReaction, SystemState};
 pub use load::{check_system, check_system_source, Component, System, SystemReport, Target};
