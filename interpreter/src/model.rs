@@ -68,6 +68,10 @@ pub enum Hold {
         control: Control,
         /// The point's name.
         point: String,
+        /// On the wheel: where the point was on the rim when grabbed (millidegrees, as seen by
+        /// the driver, 0 = top, positive = left), and the wheel's angle then. The hand moves
+        /// with the rim from there.
+        rim: Option<(i64, i64)>,
     },
 }
 
@@ -89,6 +93,9 @@ pub struct ModelConfig {
     pub wheel_lock_deg: f64,
     /// Clutch travel at or above which it counts as pressed for shifting.
     pub clutch_pressed: f64,
+    /// How far a hand on the wheel can be carried round from where it grabbed, each way,
+    /// degrees (beyond that the arm cannot follow: the hand must regrab).
+    pub hand_reach_deg: f64,
 }
 
 impl Default for ModelConfig {
@@ -96,6 +103,7 @@ impl Default for ModelConfig {
         ModelConfig {
             wheel_lock_deg: 540.0,
             clutch_pressed: 0.999,
+            hand_reach_deg: 120.0,
         }
     }
 }
@@ -118,6 +126,7 @@ pub struct CockpitModel {
     handbrake_button: bool,
     wheel_lock_mdeg: i64,
     clutch_pressed: i64,
+    hand_reach_mdeg: i64,
 }
 
 impl Default for CockpitModel {
@@ -150,6 +159,20 @@ impl CockpitModel {
             handbrake_button: false,
             wheel_lock_mdeg: (config.wheel_lock_deg * MILLI).round() as i64,
             clutch_pressed: (config.clutch_pressed * MILLI).round() as i64,
+            hand_reach_mdeg: (config.hand_reach_deg * MILLI).round() as i64,
+        }
+    }
+
+    /// Where a hand holding the wheel is on the rim now, degrees as seen by the driver
+    /// (0 = top, positive = left); `None` if it does not hold the wheel at a placed point.
+    pub fn hand_rim_angle_deg(&self, limb: Limb) -> Option<f64> {
+        match &self.limbs[limb.index()] {
+            Hold::On {
+                control: Control::Wheel,
+                rim: Some((rim, at_grab)),
+                ..
+            } => Some((rim + self.wheel_mdeg - at_grab) as f64 / MILLI),
+            _ => None,
         }
     }
 
@@ -238,9 +261,20 @@ impl CockpitModel {
                         ),
                     ),
                     Hold::Free => {
+                        let rim = match (&binding.action, binding.control) {
+                            (
+                                Action::Grab {
+                                    rim_angle_deg: Some(angle),
+                                    ..
+                                },
+                                Control::Wheel,
+                            ) => Some(((angle * MILLI).round() as i64, self.wheel_mdeg)),
+                            _ => None,
+                        };
                         self.limbs[limb.index()] = Hold::On {
                             control: binding.control,
                             point: point.clone(),
+                            rim,
                         }
                     }
                 },
@@ -368,6 +402,23 @@ impl CockpitModel {
                         target as f64 / MILLI,
                         self.wheel_lock_mdeg as f64 / MILLI
                     ));
+                }
+                for limb in self.holders(Control::Wheel) {
+                    if let Hold::On {
+                        rim: Some((_, at_grab)),
+                        ..
+                    } = &self.limbs[limb.index()]
+                    {
+                        let carried = self.wheel_mdeg - at_grab;
+                        if carried.abs() > self.hand_reach_mdeg {
+                            return range(format!(
+                                "{} would be carried {:.1}° round the rim from where it grabbed, beyond its reach of {:.1}°",
+                                limb.as_str(),
+                                carried.abs() as f64 / MILLI,
+                                self.hand_reach_mdeg as f64 / MILLI
+                            ));
+                        }
+                    }
                 }
                 None
             }

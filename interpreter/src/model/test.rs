@@ -217,6 +217,7 @@ fn every_rule_fires_where_it_should() {
 
 #[test]
 fn the_wheel_stops_at_its_lock() {
+    // A grab point without a rim position: only the lock limits the turn.
     let pl1 = grab("wheel.PL1", Limb::LeftHand, Control::Wheel);
     let big = turn("wheel.LWL", Limb::LeftHand, 200.0);
     let mut model = CockpitModel::default();
@@ -252,4 +253,32 @@ fn releasing_a_pedal_lets_it_spring_back_and_the_gear_is_read_off() {
     assert_eq!(model.travel(Control::Accelerator), 0.0);
     assert_eq!(model.gear(), "N");
     assert!(model.handbrake_on());
+}
+
+#[test]
+fn hands_move_with_the_rim_and_cannot_be_carried_beyond_their_reach() {
+    let pl1 = bind(
+        "wheel.PL1",
+        Limb::LeftHand,
+        Control::Wheel,
+        Action::Grab {
+            point: "L1".into(),
+            rim_angle_deg: Some(90.0),
+        },
+    );
+    let lwl = turn("wheel.LWL", Limb::LeftHand, 45.0);
+    let mut model = CockpitModel::default();
+    model.apply_tick(&[&pl1]);
+    assert_eq!(model.hand_rim_angle_deg(Limb::LeftHand), Some(90.0));
+    assert!(model.apply_tick(&[&lwl]).is_empty());
+    assert!(model.apply_tick(&[&lwl]).is_empty());
+    assert_eq!(model.hand_rim_angle_deg(Limb::LeftHand), Some(180.0));
+    let violations = model.apply_tick(&[&lwl]);
+    assert_eq!(violations.len(), 1);
+    assert_eq!(violations[0].kind, ViolationKind::OutOfRange);
+    assert_eq!(
+        violations[0].message,
+        "left_hand would be carried 135.0° round the rim from where it grabbed, beyond its reach of 120.0°"
+    );
+    assert_eq!(model.hand_rim_angle_deg(Limb::RightHand), None);
 }
