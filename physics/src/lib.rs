@@ -1,0 +1,9 @@
+//! The physics layer of chauffeur: the seated REEM-C robot and, in later work, the cockpit's
+//! mechanisms in a Rapier world. No grammar here.
+//!
+//! Today: [`robot`] — the project's own REEM-C URDF and its forward kinematics, checked
+//! against the fact table's derived numbers.
+
+#![warn(missing_docs)]
+
+pub mod robot;
