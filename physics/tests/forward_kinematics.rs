@@ -2,6 +2,9 @@
 //! `shared/reference/reemc-kinematics.md`: tool-frame positions (to 1e-4 m) and orientations at
 //! the zero pose and the named poses, joint origins and axes at zero, and the legs' sole frames.
 
+// The expected numbers are the fact table's, rounded to 4 decimals: 0.7071 is data, not a constant.
+#![allow(clippy::approx_constant)]
+
 use chauffeur_physics::robot::load_kinematics;
 use rapier3d::na::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
