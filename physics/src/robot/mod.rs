@@ -1,10 +1,13 @@
-//! The REEM-C robot: its URDF (`scenarios/robot/reemc.urdf`) and forward kinematics.
+//! The REEM-C robot: its URDF (`scenarios/robot/reemc.urdf`), forward kinematics of every
+//! frame, and damped-least-squares inverse kinematics of a tool frame.
 //!
 //! This module reads the robot description and computes tool frames; it is not the Rapier
 //! world (that comes with the cockpit and the multibody loading).
 
+mod ik;
 mod kinematics;
 
+pub use ik::{solve, Chain, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};
 
 /// Reads a URDF file and builds its kinematic tree; errors name the file.
