@@ -1,0 +1,37 @@
+//! The cockpit's mechanisms in a Rapier world. Today: the steering wheel.
+
+mod wheel;
+
+pub use wheel::{Wheel, WheelParams};
+
+use rapier3d::prelude::*;
+
+/// The car body (fixed for now; the moving base of disturbances later), the mechanisms, and
+/// the Rapier world they live in, stepped at `dt`.
+pub struct CockpitWorld {
+    /// Rapier's sets and pipeline.
+    pub world: PhysicsWorld,
+    /// The car body every mechanism is hinged to.
+    pub car: RigidBodyHandle,
+    /// The steering wheel.
+    pub wheel: Wheel,
+}
+
+impl CockpitWorld {
+    /// A world with gravity along −z (the URDF convention: z up) at 1 kHz.
+    pub fn new(wheel: WheelParams) -> CockpitWorld {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = 0.001;
+        let car = world.insert_body(RigidBodyBuilder::fixed());
+        let wheel = Wheel::insert(&mut world, car, wheel);
+        CockpitWorld { world, car, wheel }
+    }
+
+    /// One step with a torque applied to the wheel about its column, N·m.
+    pub fn step(&mut self, wheel_torque_nm: f64) {
+        self.wheel.apply(&mut self.world, wheel_torque_nm);
+        self.world.step();
+        self.wheel.update(&self.world);
+    }
+}
