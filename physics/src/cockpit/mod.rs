@@ -1,7 +1,10 @@
-//! The cockpit's mechanisms in a Rapier world. Today: the steering wheel.
+//! The cockpit's mechanisms in a Rapier world, and the cockpit file that describes them.
+//! Today: the steering wheel.
 
+mod config;
 mod wheel;
 
+pub use config::{load_cockpit, parse_cockpit, CockpitConfig, ConfigError, SeatParams};
 pub use wheel::{Wheel, WheelParams};
 
 use rapier3d::prelude::*;
