@@ -117,6 +117,11 @@ impl Wheel {
             world.insert_collider(
                 ColliderBuilder::capsule_x(half, params.rim_tube_radius_m as Real)
                     .density(0.0)
+                    .collision_groups(InteractionGroups::new(
+                        crate::robot::WHEEL_GROUP,
+                        Group::ALL.difference(crate::robot::ROBOT_GROUP),
+                        InteractionTestMode::And,
+                    ))
                     .position(Pose::from_parts(position, tangent)),
                 Some(body),
             );

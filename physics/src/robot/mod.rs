@@ -4,9 +4,11 @@
 //! This module reads the robot description and computes tool frames; it is not the Rapier
 //! world (that comes with the cockpit and the multibody loading).
 
+mod body;
 mod ik;
 mod kinematics;
 
+pub use body::{ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, WHEEL_GROUP};
 pub use ik::{solve, Chain, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};
 
