@@ -9,3 +9,4 @@
 
 pub mod cockpit;
 pub mod robot;
+pub mod sim;

@@ -14,7 +14,10 @@ fn load() -> (urdf_rs::Robot, chauffeur_physics::robot::Kinematics) {
 
 fn pose() -> HashMap<String, f64> {
     let mut q = HashMap::new();
-    for (side, values) in [("right", [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023]), ("left", [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023])] {
+    for (side, values) in [
+        ("right", [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023]),
+        ("left", [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023]),
+    ] {
         for (i, v) in values.iter().enumerate() {
             q.insert(format!("arm_{side}_{}_joint", i + 1), *v);
         }
@@ -36,11 +39,20 @@ fn a_configuration_puts_the_bodies_where_forward_kinematics_does() {
     let q = pose();
     body.set_configuration(&mut world, &q);
     let expected = kinematics.poses(&q);
-    for link in ["hand_right_palm_link", "hand_left_palm_link", "arm_left_4_link", "leg_right_6_link"] {
+    for link in [
+        "hand_right_palm_link",
+        "hand_left_palm_link",
+        "arm_left_4_link",
+        "leg_right_6_link",
+    ] {
         let handle = body.link(link).unwrap_or_else(|| panic!("{link}"));
         let t = world.bodies[handle].translation();
-        let e = expected[kinematics.link(link).expect("link")].translation.vector;
-        let error = ((t.x as f64 - e.x).powi(2) + (t.y as f64 - e.y).powi(2) + (t.z as f64 - e.z).powi(2)).sqrt();
+        let e = expected[kinematics.link(link).expect("link")]
+            .translation
+            .vector;
+        let error =
+            ((t.x as f64 - e.x).powi(2) + (t.y as f64 - e.y).powi(2) + (t.z as f64 - e.z).powi(2))
+                .sqrt();
         assert!(error < 1e-4, "{link}: rapier {t:?}, ours {e:?}");
     }
     for (name, value) in &q {
@@ -69,5 +81,10 @@ fn the_motors_hold_the_seated_posture_against_gravity() {
             worst = (name.clone(), error);
         }
     }
-    assert!(worst.1 < 0.02, "after 1 s, {} is {:.4} rad off", worst.0, worst.1);
+    assert!(
+        worst.1 < 0.02,
+        "after 1 s, {} is {:.4} rad off",
+        worst.0,
+        worst.1
+    );
 }

@@ -35,44 +35,90 @@ pub const ROBOT_GROUP: Group = Group::GROUP_1;
 
 impl RobotBody {
     /// Loads `robot` into `world` with its pelvis fixed at `pelvis`.
+    ///
+    /// With the pelvis fixed, the legs and the upper body interact only through the fixed base,
+    /// so each leg is its own multibody (rooted at its own fixed copy of the pelvis, without
+    /// colliders) and the torso with both arms another: the same dynamics as one 28-DoF tree,
+    /// at a fraction of the cost (Rapier's multibody step grows faster than linearly with the
+    /// degrees of freedom: 336 µs per step for the whole tree against 93 µs for the upper body
+    /// alone, measured in release).
     pub fn insert(world: &mut PhysicsWorld, robot: &urdf_rs::Robot, pelvis: Pose) -> RobotBody {
-        let options = UrdfLoaderOptions {
-            make_roots_fixed: true,
-            shift: pelvis,
-            collider_blueprint: ColliderBuilder::default()
-                .density(0.0)
-                .collision_groups(InteractionGroups::new(ROBOT_GROUP, Group::ALL.difference(WHEEL_GROUP), InteractionTestMode::And)),
-            ..UrdfLoaderOptions::default()
-        };
-        let urdf = UrdfRobot::from_robot(robot, options, std::path::Path::new("."));
-        let link_names: Vec<String> = urdf.links.iter().map(|l| robot.links[l.urdf_link_index].name.clone()).collect();
-        let joint_names: Vec<usize> = urdf.joints.iter().map(|j| j.urdf_joint_index).collect();
-        let handles = urdf.insert_using_multibody_joints(
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        let is_leg = |name: &str| name.starts_with("leg_") || name.ends_with("_sole_link");
+        let upper = sub_robot(robot, |link| !is_leg(link), false);
+        let left = sub_robot(
+            robot,
+            |link| link == "base_link" || link.starts_with("leg_left_") || link == "left_sole_link",
+            true,
         );
-        let links = link_names.into_iter().zip(handles.links.iter().map(|l| l.body)).collect();
+        let right = sub_robot(
+            robot,
+            |link| {
+                link == "base_link" || link.starts_with("leg_right_") || link == "right_sole_link"
+            },
+            true,
+        );
         let mut joints = Vec::new();
-        for (urdf_idx, joint) in joint_names.into_iter().zip(&handles.joints) {
-            let source = &robot.joints[urdf_idx];
-            let Some(handle) = joint.joint else {
-                continue;
+        let mut links = HashMap::new();
+        for (part, is_leg_part) in [(upper, false), (left, true), (right, true)] {
+            let options = UrdfLoaderOptions {
+                make_roots_fixed: true,
+                shift: pelvis,
+                collider_blueprint: ColliderBuilder::default().density(0.0).collision_groups(
+                    InteractionGroups::new(
+                        ROBOT_GROUP,
+                        Group::ALL.difference(WHEEL_GROUP),
+                        InteractionTestMode::And,
+                    ),
+                ),
+                ..UrdfLoaderOptions::default()
             };
-            if !matches!(source.joint_type, urdf_rs::JointType::Revolute) {
-                continue;
+            let urdf = UrdfRobot::from_robot(&part, options, std::path::Path::new("."));
+            let link_names: Vec<String> = urdf
+                .links
+                .iter()
+                .map(|l| part.links[l.urdf_link_index].name.clone())
+                .collect();
+            let joint_indices: Vec<usize> =
+                urdf.joints.iter().map(|j| j.urdf_joint_index).collect();
+            let handles = urdf.insert_using_multibody_joints(
+                &mut world.bodies,
+                &mut world.colliders,
+                &mut world.multibody_joints,
+                UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+            );
+            for (name, link) in link_names.into_iter().zip(&handles.links) {
+                // The legs' pelvis copies are only anchors; the upper body's is the pelvis.
+                if !(is_leg_part && name == "base_link") {
+                    links.insert(name, link.body);
+                }
             }
-            joints.push(ActuatedJoint {
-                name: source.name.clone(),
-                handle,
-                effort_nm: source.limit.effort,
-                velocity_rad_s: source.limit.velocity,
-                limits: (source.limit.lower, source.limit.upper),
-            });
+            for (urdf_idx, joint) in joint_indices.into_iter().zip(&handles.joints) {
+                let source = &part.joints[urdf_idx];
+                let Some(handle) = joint.joint else {
+                    continue;
+                };
+                if !matches!(source.joint_type, urdf_rs::JointType::Revolute) {
+                    continue;
+                }
+                joints.push(ActuatedJoint {
+                    name: source.name.clone(),
+                    handle,
+                    effort_nm: source.limit.effort,
+                    velocity_rad_s: source.limit.velocity,
+                    limits: (source.limit.lower, source.limit.upper),
+                });
+            }
         }
-        let joint_index = joints.iter().enumerate().map(|(i, j)| (j.name.clone(), i)).collect();
-        let body = RobotBody { joints, joint_index, links };
+        let joint_index = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.name.clone(), i))
+            .collect();
+        let body = RobotBody {
+            joints,
+            joint_index,
+            links,
+        };
         body.configure_motors(world, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
         body
     }
@@ -98,23 +144,43 @@ impl RobotBody {
         for joint in &self.joints {
             if let Some((multibody, link_id)) = world.multibody_joints.get_mut(joint.handle) {
                 if let Some(link) = multibody.link_mut(link_id) {
-                    link.joint.data.set_motor_model(JointAxis::AngX, MotorModel::AccelerationBased);
-                    link.joint.data.set_motor_position(JointAxis::AngX, 0.0, stiffness as Real, damping as Real);
-                    link.joint.data.set_motor_max_force(JointAxis::AngX, joint.effort_nm as Real);
+                    link.joint
+                        .data
+                        .set_motor_model(JointAxis::AngX, MotorModel::AccelerationBased);
+                    link.joint.data.set_motor_position(
+                        JointAxis::AngX,
+                        0.0,
+                        stiffness as Real,
+                        damping as Real,
+                    );
+                    link.joint
+                        .data
+                        .set_motor_max_force(JointAxis::AngX, joint.effort_nm as Real);
                 }
             }
         }
     }
 
     /// Sets every named joint's motor target, rad.
-    pub fn set_targets(&self, world: &mut PhysicsWorld, targets: &HashMap<String, f64>, stiffness: f64, damping: f64) {
+    pub fn set_targets(
+        &self,
+        world: &mut PhysicsWorld,
+        targets: &HashMap<String, f64>,
+        stiffness: f64,
+        damping: f64,
+    ) {
         for (name, &q) in targets {
             let Some(joint) = self.joint(name) else {
                 continue;
             };
             if let Some((multibody, link_id)) = world.multibody_joints.get_mut(joint.handle) {
                 if let Some(link) = multibody.link_mut(link_id) {
-                    link.joint.data.set_motor_position(JointAxis::AngX, q as Real, stiffness as Real, damping as Real);
+                    link.joint.data.set_motor_position(
+                        JointAxis::AngX,
+                        q as Real,
+                        stiffness as Real,
+                        damping as Real,
+                    );
                 }
             }
         }
@@ -130,33 +196,46 @@ impl RobotBody {
     /// Puts the robot at a configuration at once (before simulating): joint coordinates set,
     /// bodies placed, velocities zero.
     pub fn set_configuration(&self, world: &mut PhysicsWorld, q: &HashMap<String, f64>) {
-        let Some(first) = self.joints.first() else {
-            return;
-        };
-        let Some((multibody, _)) = world.multibody_joints.get_mut(first.handle) else {
-            return;
-        };
-        let mut disp = vec![0.0 as Real; multibody.ndofs()];
         for joint in &self.joints {
             let Some(&value) = q.get(&joint.name) else {
                 continue;
             };
-            // All joints are in one multibody; re-borrow per joint to read its link.
-            let Some((mb, link_id)) = world.multibody_joints.get(joint.handle) else {
+            let Some((multibody, link_id)) = world.multibody_joints.get_mut(joint.handle) else {
                 continue;
             };
-            let Some(link) = mb.link(link_id) else {
+            let Some(link) = multibody.link(link_id) else {
                 continue;
             };
-            let current = link.joint.coords()[3] as f64;
-            disp[link.assembly_id()] = (value - current) as Real;
-        }
-        if let Some((multibody, _)) = world.multibody_joints.get_mut(first.handle) {
+            let mut disp: Vec<Real> = vec![0.0; multibody.ndofs()];
+            disp[link.assembly_id()] = (value - link.joint.coords()[3] as f64) as Real;
             multibody.apply_displacements(&disp);
-            multibody.forward_kinematics(&world.bodies, true);
-            multibody.update_rigid_bodies(&mut world.bodies, true);
+        }
+        for joint in &self.joints {
+            if let Some((multibody, _)) = world.multibody_joints.get_mut(joint.handle) {
+                multibody.forward_kinematics(&world.bodies, true);
+                multibody.update_rigid_bodies(&mut world.bodies, true);
+            }
         }
     }
+}
+
+/// The part of a robot made of the links `keep` accepts and the joints between them; with
+/// `bare_root`, the root link keeps its mass but loses its collision shapes.
+fn sub_robot(
+    robot: &urdf_rs::Robot,
+    keep: impl Fn(&str) -> bool,
+    bare_root: bool,
+) -> urdf_rs::Robot {
+    let mut part = robot.clone();
+    part.links.retain(|l| keep(&l.name));
+    part.joints
+        .retain(|j| keep(&j.child.link) && keep(&j.parent.link));
+    if bare_root {
+        if let Some(root) = part.links.iter_mut().find(|l| l.name == "base_link") {
+            root.collision.clear();
+        }
+    }
+    part
 }
 
 /// Default position gain of the joint motors, 1/s² (acceleration-based: about 22 Hz).

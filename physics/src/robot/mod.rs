@@ -8,7 +8,9 @@ mod body;
 mod ik;
 mod kinematics;
 
-pub use body::{ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, WHEEL_GROUP};
+pub use body::{
+    ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, WHEEL_GROUP,
+};
 pub use ik::{solve, Chain, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};
 

@@ -1,0 +1,41 @@
+//! The wheel-turning run: both hands on the rim turn it back and forth and the wheel follows;
+//! the same inputs give the same state, bit for bit.
+
+use chauffeur_physics::cockpit::load_cockpit;
+use chauffeur_physics::robot::load_kinematics;
+use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
+use std::path::Path;
+
+fn run(seconds: f64) -> chauffeur_physics::sim::SimSummary {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    let config = SimConfig {
+        seconds,
+        ..SimConfig::default()
+    };
+    run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_hands_turn_the_wheel_and_it_follows() {
+    let summary = run(4.0);
+    println!("{summary:?}");
+    assert_eq!(summary.steps, 4000);
+    assert!(summary.grasp_slips.is_empty(), "{:?}", summary.grasp_slips);
+    assert!(summary.max_ik_residual_m < 1e-3, "{summary:?}");
+    assert!(summary.wheel_max_error_deg < 10.0, "{summary:?}");
+    assert!(summary.wheel_rms_error_deg < 5.0, "{summary:?}");
+}
+
+#[test]
+fn same_inputs_same_state_after_5000_steps() {
+    let a = run(5.0);
+    let b = run(5.0);
+    assert_eq!(a.steps, 5000);
+    assert_eq!(a.state_hash, b.state_hash);
+    assert_eq!(
+        a.wheel_rms_error_deg.to_bits(),
+        b.wheel_rms_error_deg.to_bits()
+    );
+}
