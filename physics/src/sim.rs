@@ -122,6 +122,135 @@ fn rim_point(config: &CockpitConfig, phi: f64) -> NaVector<f64> {
 
 const GRASP_OFFSET: [f64; 3] = [0.13, 0.02, 0.0];
 
+/// The seated robot with both hands on the wheel, ready to step: the world of `chauffeur sim`
+/// and of the `step` benchmark.
+pub struct WheelSim {
+    /// Rapier's world.
+    pub world: PhysicsWorld,
+    /// The steering wheel.
+    pub wheel: Wheel,
+    /// The robot's bodies and motors.
+    pub body: RobotBody,
+    hands: Vec<Hand>,
+    posture: HashMap<String, f64>,
+    pelvis_iso: Isometry3<f64>,
+}
+
+impl WheelSim {
+    /// Seats the robot, solves both hands onto the rim at 9 and 3 o'clock, places the arms there
+    /// and grabs. Fails, naming the hand, if a grab point cannot be reached.
+    pub fn new(
+        cockpit: &CockpitConfig,
+        robot: &urdf_rs::Robot,
+        kinematics: &Kinematics,
+    ) -> Result<WheelSim, SimError> {
+        let dt = 0.001;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -9.81);
+        world.integration_parameters.dt = dt as Real;
+        let car = world.insert_body(RigidBodyBuilder::fixed());
+        let wheel = Wheel::insert(&mut world, car, cockpit.wheel.clone());
+        let [px, py, pz] = cockpit.seat.pelvis_m;
+        let pelvis = Pose::from_parts(
+            Vector::new(px as Real, py as Real, pz as Real),
+            Rotation::from_rotation_z(cockpit.seat.yaw_deg.to_radians() as Real),
+        );
+        let body = RobotBody::insert(&mut world, robot, pelvis);
+        // Seated: thighs forward, knees bent (PAL's chair_sit), torso upright.
+        let mut posture: HashMap<String, f64> = HashMap::new();
+        for side in ["left", "right"] {
+            posture.insert(format!("leg_{side}_3_joint"), -1.1);
+            posture.insert(format!("leg_{side}_4_joint"), 1.2);
+        }
+        let pelvis_iso = Isometry3::from_parts(
+            Translation3::new(px, py, pz),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, cockpit.seat.yaw_deg.to_radians()),
+        );
+        let ik = IkConfig::default();
+        let anchor = [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023];
+        let mut hands = Vec::new();
+        for (side, rim_angle) in [
+            ("left", std::f64::consts::FRAC_PI_2),
+            ("right", -std::f64::consts::FRAC_PI_2),
+        ] {
+            let chain = kinematics
+                .chain(
+                    &format!("arm_{side}_1_joint"),
+                    &format!("hand_{side}_grasping_frame"),
+                )
+                .map_err(error)?;
+            let target_car = rim_point(cockpit, rim_angle);
+            let target = pelvis_iso.inverse()
+                * Isometry3::from_parts(Translation3::from(target_car), UnitQuaternion::identity());
+            let solution =
+                solve(kinematics, &chain, &posture, &target, &anchor, &ik).map_err(|e| {
+                    error(format!(
+                "the {side} hand cannot reach its grab point on the rim at {target_car:?}: {e}"
+            ))
+                })?;
+            for (name, q) in chain.joint_names().iter().zip(&solution.q) {
+                posture.insert(name.clone(), *q);
+            }
+            let palm = body
+                .link(&format!("hand_{side}_palm_link"))
+                .ok_or_else(|| error(format!("the robot has no `hand_{side}_palm_link`")))?;
+            hands.push(Hand {
+                side,
+                chain,
+                rim_angle,
+                q: solution.q,
+                grasp: None,
+                over_since: None,
+                palm,
+            });
+        }
+        body.set_configuration(&mut world, &posture);
+        body.set_targets(&mut world, &posture, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
+        // Grab: a ball joint from each hand's grasping point to the rim point under it.
+        for hand in hands.iter_mut() {
+            let palm = &world.bodies[hand.palm];
+            let grasp_local = Vector::new(
+                GRASP_OFFSET[0] as Real,
+                GRASP_OFFSET[1] as Real,
+                GRASP_OFFSET[2] as Real,
+            );
+            let grasp_world = palm.position().transform_point(grasp_local);
+            let rim = rim_point(cockpit, hand.rim_angle);
+            let rim = Vector::new(rim.x as Real, rim.y as Real, rim.z as Real);
+            let capture = (grasp_world - rim).length();
+            if capture > 0.01 {
+                return Err(error(format!(
+                "the {} hand is {capture:.4} m from its grab point, beyond the capture tolerance of 0.01 m",
+                hand.side
+            )));
+            }
+            let wheel_local = world.bodies[wheel.body()]
+                .position()
+                .inverse_transform_point(rim);
+            let joint = SphericalJointBuilder::new()
+                .local_anchor1(wheel_local)
+                .local_anchor2(grasp_local)
+                .contacts_enabled(false);
+            hand.grasp = Some(world.insert_impulse_joint(wheel.body(), hand.palm, joint));
+        }
+        Ok(WheelSim {
+            world,
+            wheel,
+            body,
+            hands,
+            posture,
+            pelvis_iso,
+        })
+    }
+
+    /// One physics step (1 ms): the wheel's own torques, Rapier, the wheel's angle.
+    pub fn physics_step(&mut self) {
+        self.wheel.apply(&mut self.world, 0.0);
+        self.world.step();
+        self.wheel.update(&self.world);
+    }
+}
+
 /// Runs the wheel turning; `progress` gets the simulated time now and then.
 pub fn run_wheel_sim(
     cockpit: &CockpitConfig,
@@ -131,93 +260,17 @@ pub fn run_wheel_sim(
     mut progress: impl FnMut(f64),
 ) -> Result<SimSummary, SimError> {
     let dt = 0.001;
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -9.81);
-    world.integration_parameters.dt = dt as Real;
-    let car = world.insert_body(RigidBodyBuilder::fixed());
-    let mut wheel = Wheel::insert(&mut world, car, cockpit.wheel.clone());
-    let [px, py, pz] = cockpit.seat.pelvis_m;
-    let pelvis = Pose::from_parts(
-        Vector::new(px as Real, py as Real, pz as Real),
-        Rotation::from_rotation_z(cockpit.seat.yaw_deg.to_radians() as Real),
-    );
-    let body = RobotBody::insert(&mut world, robot, pelvis);
-    // Seated: thighs forward, knees bent (PAL's chair_sit), torso upright.
-    let mut posture: HashMap<String, f64> = HashMap::new();
-    for side in ["left", "right"] {
-        posture.insert(format!("leg_{side}_3_joint"), -1.1);
-        posture.insert(format!("leg_{side}_4_joint"), 1.2);
-    }
-    let pelvis_iso = Isometry3::from_parts(
-        Translation3::new(px, py, pz),
-        UnitQuaternion::from_euler_angles(0.0, 0.0, cockpit.seat.yaw_deg.to_radians()),
-    );
+    let mut sim = WheelSim::new(cockpit, robot, kinematics)?;
+    let WheelSim {
+        world,
+        wheel,
+        body,
+        hands,
+        posture,
+        pelvis_iso,
+        ..
+    } = &mut sim;
     let ik = IkConfig::default();
-    let anchor = [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023];
-    let mut hands = Vec::new();
-    for (side, rim_angle) in [
-        ("left", std::f64::consts::FRAC_PI_2),
-        ("right", -std::f64::consts::FRAC_PI_2),
-    ] {
-        let chain = kinematics
-            .chain(
-                &format!("arm_{side}_1_joint"),
-                &format!("hand_{side}_grasping_frame"),
-            )
-            .map_err(error)?;
-        let target_car = rim_point(cockpit, rim_angle);
-        let target = pelvis_iso.inverse()
-            * Isometry3::from_parts(Translation3::from(target_car), UnitQuaternion::identity());
-        let solution = solve(kinematics, &chain, &posture, &target, &anchor, &ik).map_err(|e| {
-            error(format!(
-                "the {side} hand cannot reach its grab point on the rim at {target_car:?}: {e}"
-            ))
-        })?;
-        for (name, q) in chain.joint_names().iter().zip(&solution.q) {
-            posture.insert(name.clone(), *q);
-        }
-        let palm = body
-            .link(&format!("hand_{side}_palm_link"))
-            .ok_or_else(|| error(format!("the robot has no `hand_{side}_palm_link`")))?;
-        hands.push(Hand {
-            side,
-            chain,
-            rim_angle,
-            q: solution.q,
-            grasp: None,
-            over_since: None,
-            palm,
-        });
-    }
-    body.set_configuration(&mut world, &posture);
-    body.set_targets(&mut world, &posture, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
-    // Grab: a ball joint from each hand's grasping point to the rim point under it.
-    for hand in &mut hands {
-        let palm = &world.bodies[hand.palm];
-        let grasp_local = Vector::new(
-            GRASP_OFFSET[0] as Real,
-            GRASP_OFFSET[1] as Real,
-            GRASP_OFFSET[2] as Real,
-        );
-        let grasp_world = palm.position().transform_point(grasp_local);
-        let rim = rim_point(cockpit, hand.rim_angle);
-        let rim = Vector::new(rim.x as Real, rim.y as Real, rim.z as Real);
-        let capture = (grasp_world - rim).length();
-        if capture > 0.01 {
-            return Err(error(format!(
-                "the {} hand is {capture:.4} m from its grab point, beyond the capture tolerance of 0.01 m",
-                hand.side
-            )));
-        }
-        let wheel_local = world.bodies[wheel.body()]
-            .position()
-            .inverse_transform_point(rim);
-        let joint = SphericalJointBuilder::new()
-            .local_anchor1(wheel_local)
-            .local_anchor2(grasp_local)
-            .contacts_enabled(false);
-        hand.grasp = Some(world.insert_impulse_joint(wheel.body(), hand.palm, joint));
-    }
 
     let steps = (config.seconds / dt).round() as usize;
     let control_every = ((1.0 / config.control_hz) / dt).round().max(1.0) as usize;
@@ -234,14 +287,14 @@ pub fn run_wheel_sim(
             let lead = t + 0.5 * control_every as f64 * dt;
             let theta = amplitude * (omega * lead).sin();
             let mut targets = HashMap::new();
-            for hand in &mut hands {
+            for hand in hands.iter_mut() {
                 let target_car = rim_point(cockpit, hand.rim_angle + theta);
                 let target = pelvis_iso.inverse()
                     * Isometry3::from_parts(
                         Translation3::from(target_car),
                         UnitQuaternion::identity(),
                     );
-                let solution = match solve(kinematics, &hand.chain, &posture, &target, &hand.q, &ik)
+                let solution = match solve(kinematics, &hand.chain, posture, &target, &hand.q, &ik)
                 {
                     Ok(solution) => solution,
                     Err(unreachable) => unreachable.best,
@@ -256,17 +309,17 @@ pub fn run_wheel_sim(
                     targets.insert(name.clone(), next);
                 }
             }
-            body.set_targets(&mut world, &targets, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
+            body.set_targets(world, &targets, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
             if step % 1000 == 0 {
                 progress(t);
             }
         }
-        wheel.apply(&mut world, 0.0);
+        wheel.apply(world, 0.0);
         world.step();
-        wheel.update(&world);
+        wheel.update(world);
         // Grasp forces and slips.
         let mut forces = Vec::new();
-        for hand in &mut hands {
+        for hand in hands.iter_mut() {
             let Some(handle) = hand.grasp else {
                 continue;
             };
