@@ -8,6 +8,7 @@ mod bindings;
 mod check;
 mod generate;
 mod output;
+mod sim;
 mod states;
 mod verify;
 
@@ -83,6 +84,17 @@ enum Command {
         mode: ModeArg,
         #[command(flatten)]
         limits: Limits,
+    },
+    /// Simulate the seated robot turning the wheel back and forth with both hands.
+    ///
+    /// The wheel is commanded ±90° at 0.25 Hz; hand targets on the rim go through IK at
+    /// 100 Hz, the physics runs at 1 kHz. Prints a one-line JSON summary.
+    Sim {
+        /// The cockpit file (`scenarios/cockpit/*.toml`).
+        cockpit: PathBuf,
+        /// Simulated time, s.
+        #[arg(long, default_value_t = 8.0)]
+        seconds: f64,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     States {
@@ -176,6 +188,7 @@ fn main() -> ExitCode {
             commands,
         )
         .and_then(generate::run),
+        Command::Sim { cockpit, seconds } => sim::run(&cockpit, seconds),
         Command::Verify {
             system,
             max_states,

@@ -452,3 +452,48 @@ fn bindings_errors_name_the_file_and_position() {
         assert!(stdout.contains(expected), "missing `{expected}` in\n{stdout}");
     }
 }
+
+#[test]
+fn sim_prints_a_json_summary_and_refuses_a_broken_cockpit() {
+    let out = chauffeur(&[
+        "sim",
+        "scenarios/cockpit/compact_car.toml",
+        "--seconds",
+        "1",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON line");
+    for key in [
+        "steps",
+        "wall_s",
+        "us_per_step",
+        "wheel_rms_error_deg",
+        "wheel_max_error_deg",
+        "max_squeeze_force_n",
+        "grasp_slips",
+        "max_ik_residual_m",
+    ] {
+        assert!(value.get(key).is_some(), "no `{key}` in {value}");
+    }
+    assert_eq!(value["steps"], 1000);
+    assert_eq!(value["grasp_slips"], 0);
+    assert!(
+        value["max_ik_residual_m"]
+            .as_f64()
+            .is_some_and(|r| r < 1e-3),
+        "{value}"
+    );
+    let broken = chauffeur(&[
+        "sim",
+        "tests/fixtures/broken_cockpit.toml",
+        "--seconds",
+        "1",
+    ]);
+    assert_eq!(broken.status.code(), Some(1));
+    assert!(broken.stdout.is_empty());
+    assert!(
+        text(&broken.stderr).contains("tests/fixtures/broken_cockpit.toml:13:16: error: `wheel.rim_radius_m` is 0, expected a positive number"),
+        "{}",
+        text(&broken.stderr)
+    );
+}

@@ -19,6 +19,9 @@ pub struct SeatParams {
 /// A whole cockpit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CockpitConfig {
+    /// The robot's URDF, as the file names it (`robot = "…"`), resolved against the cockpit
+    /// file's folder by [`load_cockpit`].
+    pub robot_urdf: Option<std::path::PathBuf>,
     /// The seat.
     pub seat: SeatParams,
     /// The steering wheel.
@@ -43,6 +46,7 @@ impl std::error::Error for ConfigError {}
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFile {
+    robot: Option<String>,
     seat: RawSeat,
     wheel: RawWheel,
 }
@@ -147,6 +151,7 @@ pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigErro
         ));
     }
     Ok(CockpitConfig {
+        robot_urdf: raw.robot.map(std::path::PathBuf::from),
         seat: SeatParams {
             pelvis_m: raw.seat.pelvis_m,
             yaw_deg: yaw,
@@ -163,5 +168,9 @@ pub fn load_cockpit(path: &std::path::Path) -> Result<CockpitConfig, ConfigError
             path.display()
         ),
     })?;
-    parse_cockpit(&path.display().to_string(), &text)
+    let mut config = parse_cockpit(&path.display().to_string(), &text)?;
+    if let (Some(urdf), Some(folder)) = (&config.robot_urdf, path.parent()) {
+        config.robot_urdf = Some(folder.join(urdf));
+    }
+    Ok(config)
 }

@@ -1,0 +1,61 @@
+//! `chauffeur sim COCKPIT.toml`.
+
+use crate::output::{self, Failure};
+use chauffeur_physics::cockpit::load_cockpit;
+use chauffeur_physics::robot::load_kinematics;
+use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
+use std::path::Path;
+use std::process::ExitCode;
+
+pub fn run(cockpit_path: &Path, seconds: f64) -> Result<ExitCode, Failure> {
+    if !(seconds.is_finite() && seconds > 0.0) {
+        return Err(Failure::Message(format!(
+            "--seconds must be a positive number, found {seconds}"
+        )));
+    }
+    let cockpit = load_cockpit(cockpit_path).map_err(|e| Failure::Message(e.to_string()))?;
+    let urdf = cockpit.robot_urdf.clone().ok_or_else(|| {
+        Failure::Message(format!(
+            "{} names no robot; consider adding `robot = \"../robot/reemc.urdf\"`",
+            cockpit_path.display()
+        ))
+    })?;
+    let (robot, kinematics) = load_kinematics(&urdf).map_err(Failure::Message)?;
+    let config = SimConfig {
+        seconds,
+        ..SimConfig::default()
+    };
+    let show_progress = seconds > 3.0;
+    let summary = run_wheel_sim(&cockpit, &robot, &kinematics, &config, |t| {
+        if show_progress {
+            eprint!("\rchauffeur: sim: {t:.0} / {seconds:.0} s");
+        }
+    })
+    .map_err(|e| Failure::Message(e.to_string()))?;
+    if show_progress {
+        eprintln!();
+    }
+    for slip in &summary.grasp_slips {
+        eprintln!(
+            "chauffeur: sim: the {} hand slipped at {:.3} s under {:.1} N",
+            slip.hand, slip.time_s, slip.force_n
+        );
+    }
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    output::line(
+        &mut out,
+        &format!(
+            "{{\"steps\":{},\"wall_s\":{:.3},\"us_per_step\":{:.1},\"wheel_rms_error_deg\":{:.4},\"wheel_max_error_deg\":{:.4},\"max_squeeze_force_n\":{:.3},\"grasp_slips\":{},\"max_ik_residual_m\":{:.2e}}}",
+            summary.steps,
+            summary.wall_s,
+            summary.us_per_step,
+            summary.wheel_rms_error_deg,
+            summary.wheel_max_error_deg,
+            summary.max_squeeze_force_n,
+            summary.grasp_slips.len(),
+            summary.max_ik_residual_m
+        ),
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
