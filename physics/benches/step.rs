@@ -28,21 +28,17 @@ fn per_step(sim: &mut WheelSim, n: usize) -> f64 {
 fn step(c: &mut Criterion) {
     println!();
     println!("step: µs per 1 kHz step (mean of 2,000 steps after 200 to settle)");
-    let settings: [(&str, fn(&mut WheelSim)); 4] = [
-        ("default (4 solver iterations)", |_| {}),
-        ("2 solver iterations", |s| {
-            s.world.integration_parameters.num_solver_iterations = 2
-        }),
-        ("1 solver iteration", |s| {
-            s.world.integration_parameters.num_solver_iterations = 1
-        }),
-        ("8 solver iterations", |s| {
-            s.world.integration_parameters.num_solver_iterations = 8
-        }),
+    let settings = [
+        ("default (4 solver iterations)", None),
+        ("2 solver iterations", Some(2)),
+        ("1 solver iteration", Some(1)),
+        ("8 solver iterations", Some(8)),
     ];
-    for (name, apply) in settings {
+    for (name, iterations) in settings {
         let mut sim = world();
-        apply(&mut sim);
+        if let Some(n) = iterations {
+            sim.world.integration_parameters.num_solver_iterations = n;
+        }
         per_step(&mut sim, 200);
         println!("  {name:<32} {:>7.1}", per_step(&mut sim, 2000));
     }
