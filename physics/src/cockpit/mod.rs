@@ -1,10 +1,12 @@
 //! The cockpit's mechanisms in a Rapier world, and the cockpit file that describes them.
-//! Today: the steering wheel.
+//! Today: the steering wheel and the three pedals.
 
 mod config;
+mod pedal;
 mod wheel;
 
 pub use config::{load_cockpit, parse_cockpit, CockpitConfig, ConfigError, SeatParams};
+pub use pedal::{Pedal, PedalKind, PedalParams};
 pub use wheel::{Wheel, WheelParams};
 
 use rapier3d::prelude::*;
