@@ -1,13 +1,16 @@
 //! The cockpit's mechanisms in a Rapier world, and the cockpit file that describes them.
-//! Today: the steering wheel, the three pedals, the turn-signal stalk and the handbrake.
+//! The steering wheel, the three pedals, the gear lever, the turn-signal stalk and the
+//! handbrake.
 
 mod config;
 mod detent;
+mod lever;
 mod pedal;
 mod wheel;
 
 pub use config::{load_cockpit, parse_cockpit, CockpitConfig, ConfigError, SeatParams};
 pub use detent::{Handbrake, HandbrakeParams, Stalk, StalkParams};
+pub use lever::{GearLever, LeverParams};
 pub use pedal::{Pedal, PedalKind, PedalParams};
 pub use wheel::{Wheel, WheelParams};
 
