@@ -5,6 +5,7 @@
 //! bound exceeded); 2 usage errors (bad flags), as clap reports them.
 
 mod bindings;
+mod characterize;
 mod check;
 mod generate;
 mod output;
@@ -84,6 +85,14 @@ enum Command {
         mode: ModeArg,
         #[command(flatten)]
         limits: Limits,
+    },
+    /// Measure every mechanism's characteristic in simulation and write it as CSV and PNG.
+    Characterize {
+        /// The cockpit file (`scenarios/cockpit/*.toml`).
+        cockpit: PathBuf,
+        /// Folder to write into (created if missing).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Simulate the seated robot turning the wheel back and forth with both hands.
     ///
@@ -189,6 +198,7 @@ fn main() -> ExitCode {
         )
         .and_then(generate::run),
         Command::Sim { cockpit, seconds } => sim::run(&cockpit, seconds),
+        Command::Characterize { cockpit, out } => characterize::run(&cockpit, &out),
         Command::Verify {
             system,
             max_states,

@@ -497,3 +497,63 @@ fn sim_prints_a_json_summary_and_refuses_a_broken_cockpit() {
         text(&broken.stderr)
     );
 }
+
+#[test]
+fn characterize_writes_a_csv_and_a_png_per_mechanism() {
+    let out = std::env::temp_dir().join(format!("chauffeur-characterize-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let run = chauffeur(&[
+        "characterize",
+        "scenarios/cockpit/compact_car.toml",
+        "--out",
+        path(&out),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
+    for name in [
+        "wheel_torque_angle",
+        "accelerator_force_travel",
+        "brake_force_travel",
+        "clutch_force_travel",
+        "lever_select_across_gates",
+        "lever_shift_along_gate",
+        "stalk_torque_angle",
+        "handbrake_torque_angle",
+    ] {
+        let csv = std::fs::read_to_string(out.join(format!("{name}.csv")))
+            .unwrap_or_else(|e| panic!("{name}.csv: {e}"));
+        let mut lines = csv.lines();
+        let header = lines.next().unwrap_or("");
+        assert!(
+            header.contains('(') && header.contains(','),
+            "{name}: header {header:?}"
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert!(rows.len() > 100, "{name}: {} rows", rows.len());
+        assert!(
+            rows.iter().all(|r| r
+                .split(',')
+                .all(|v| v.parse::<f64>().is_ok_and(f64::is_finite))),
+            "{name}: a bad row"
+        );
+        let png = std::fs::read(out.join(format!("{name}.png")))
+            .unwrap_or_else(|e| panic!("{name}.png: {e}"));
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}.png is not a PNG");
+    }
+    // The brake's characteristic is progressive: the force rises faster near the end.
+    let brake = std::fs::read_to_string(out.join("brake_force_travel.csv")).unwrap();
+    let force_at = |travel: f64| {
+        brake
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_once(','))
+            .filter_map(|(x, y)| Some((x.parse::<f64>().ok()?, y.parse::<f64>().ok()?)))
+            .find(|&(x, _)| x >= travel)
+            .map(|(_, y)| y)
+            .expect("a point")
+    };
+    assert!(
+        force_at(0.9) - force_at(0.6) > force_at(0.4) - force_at(0.1),
+        "not progressive"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

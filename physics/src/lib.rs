@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod characterize;
 pub mod cockpit;
 pub mod robot;
 pub mod sim;
