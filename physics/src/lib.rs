@@ -9,5 +9,6 @@
 
 pub mod characterize;
 pub mod cockpit;
+pub mod disturbance;
 pub mod robot;
 pub mod sim;

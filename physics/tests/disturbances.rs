@@ -1,0 +1,104 @@
+//! Disturbances: reproducible for a seed, scaled by road class, sweeps and impulses and
+//! acceleration profiles as written, bad files refused with their position.
+
+use chauffeur_physics::disturbance::{load_disturbance, parse_disturbance};
+use std::path::Path;
+
+fn file(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/disturbances")
+        .join(name)
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
+    (sum / n.max(1) as f64).sqrt()
+}
+
+#[test]
+fn same_seed_same_disturbance_bit_for_bit() {
+    let a = load_disturbance(&file("road_class_c.toml"), 7, 0.001).unwrap();
+    let b = load_disturbance(&file("road_class_c.toml"), 7, 0.001).unwrap();
+    let bits = |d: &chauffeur_physics::disturbance::Disturbance| -> Vec<u64> {
+        d.samples
+            .iter()
+            .flat_map(|s| [s.heave_m, s.pitch_rad, s.roll_rad].map(f64::to_bits))
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+    let c = load_disturbance(&file("road_class_c.toml"), 8, 0.001).unwrap();
+    assert_ne!(bits(&a), bits(&c), "another seed must give another road");
+    assert_eq!(a.samples.len(), 20_001);
+}
+
+#[test]
+fn each_road_class_doubles_the_amplitude() {
+    let road = |class: &str| {
+        let text = format!("duration_s = 10.0\n[road]\nclass = \"{class}\"\nspeed_mps = 15.0\nwheelbase_m = 2.55\ntrack_m = 1.5\n");
+        let d = parse_disturbance("road.toml", &text, 3, 0.001).unwrap();
+        rms(d.samples.iter().map(|s| s.heave_m))
+    };
+    let (a, b, c, e) = (road("A"), road("B"), road("C"), road("E"));
+    assert!(
+        (b / a - 2.0).abs() < 1e-9 && (c / a - 4.0).abs() < 1e-9 && (e / a - 16.0).abs() < 1e-9,
+        "{a} {b} {c} {e}"
+    );
+    // Class A over this band: a few millimetres of heave.
+    assert!((0.0005..0.01).contains(&a), "class A heave RMS {a} m");
+}
+
+#[test]
+fn sweeps_impulses_and_profiles_are_as_written() {
+    let sweep = load_disturbance(&file("heave_sweep.toml"), 1, 0.001).unwrap();
+    let peak = sweep
+        .samples
+        .iter()
+        .map(|s| s.heave_m.abs())
+        .fold(0.0, f64::max);
+    assert!((peak - 0.005).abs() < 1e-4, "sweep peak {peak}");
+    // A linear chirp 0.5 → 8 Hz over 20 s has (0.5 + 8) / 2 × 20 = 85 periods: 170 sign changes.
+    let crossings = sweep
+        .samples
+        .windows(2)
+        .filter(|w| (w[0].heave_m > 0.0) != (w[1].heave_m > 0.0))
+        .count();
+    assert!((165..=175).contains(&crossings), "{crossings} sign changes");
+
+    let text = "duration_s = 4.0\n[[impulse]]\naxis = \"heave\"\ntime_s = 2.0\namplitude = -0.03\nduration_s = 0.12\n";
+    let pothole = parse_disturbance("p.toml", text, 1, 0.001).unwrap();
+    assert!(
+        (pothole.at(2.06).heave_m + 0.03).abs() < 1e-6,
+        "{:?}",
+        pothole.at(2.06)
+    );
+    assert_eq!(pothole.at(1.9).heave_m, 0.0);
+    assert_eq!(pothole.at(2.2).heave_m, 0.0);
+
+    let braking = load_disturbance(&file("moving_off_and_braking.toml"), 1, 0.001).unwrap();
+    assert!((braking.at(1.0).longitudinal_mps2 - 2.5).abs() < 1e-9);
+    assert!((braking.at(3.5).longitudinal_mps2 - 1.25).abs() < 1e-9);
+    assert!((braking.at(9.0).longitudinal_mps2 + 6.0).abs() < 1e-9);
+    let bend = load_disturbance(&file("cornering.toml"), 1, 0.001).unwrap();
+    assert!((bend.at(5.0).lateral_mps2 - 4.0).abs() < 1e-9);
+    for name in ["pothole.toml"] {
+        load_disturbance(&file(name), 1, 0.001).unwrap_or_else(|e| panic!("{e}"));
+    }
+}
+
+#[test]
+fn bad_files_name_the_position() {
+    let cases = [
+        ("duration_s = 5.0\n[road]\nclass = \"F\"\nspeed_mps = 1.0\nwheelbase_m = 2.5\ntrack_m = 1.5\n", "d.toml:3:9: error: unknown road class `F`, expected one of A, B, C, D, E (ISO 8608)"),
+        ("duration_s = -1.0\n", "d.toml:1:14: error: `duration_s` is -1, expected a positive number of seconds up to 3600"),
+        ("duration_s = 5.0\n[[impulse]]\naxis = \"yaw\"\ntime_s = 1.0\namplitude = 0.1\nduration_s = 0.1\n", "d.toml:3:8: error: unknown axis `yaw`, expected heave, pitch or roll"),
+        ("duration_s = 5.0\n[[acceleration]]\naxis = \"lateral\"\npoints = [[1.0, 0.0], [0.5, 1.0]]\n", "d.toml:4:10: error: `points` must be [time, acceleration] pairs in increasing time"),
+        ("duration_s = 5.0\nwind = 3\n", "d.toml:2:1: error: unknown field `wind`"),
+    ];
+    for (text, expected) in cases {
+        let error = parse_disturbance("d.toml", text, 1, 0.001).unwrap_err();
+        assert!(
+            error.to_string().starts_with(expected),
+            "got {error}\nexpected {expected}"
+        );
+    }
+}
