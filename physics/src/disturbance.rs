@@ -232,14 +232,14 @@ pub fn parse_disturbance(
     for sweep in &raw.sweep {
         let axis = axis_of(&sweep.axis)?;
         let (t0, t1) = (sweep.start_s, *sweep.end_s.get_ref());
-        if !(t1 > t0) {
+        if t1.is_nan() || t1 <= t0 {
             return Err(error_at(
                 sweep.end_s.span().start,
                 format!("`end_s` is {t1}, expected after `start_s` ({t0})"),
             ));
         }
         let (f0, f1) = (*sweep.start_hz.get_ref(), sweep.end_hz);
-        if !(f0 > 0.0 && f1 > 0.0) {
+        if f0.is_nan() || f1.is_nan() || f0 <= 0.0 || f1 <= 0.0 {
             return Err(error_at(
                 sweep.start_hz.span().start,
                 "sweep frequencies must be positive".into(),
@@ -263,7 +263,7 @@ pub fn parse_disturbance(
     for impulse in &raw.impulse {
         let axis = axis_of(&impulse.axis)?;
         let width = *impulse.duration_s.get_ref();
-        if !(width > 0.0) {
+        if width.is_nan() || width <= 0.0 {
             return Err(error_at(
                 impulse.duration_s.span().start,
                 format!("`duration_s` is {width}, expected a positive duration"),
