@@ -80,9 +80,13 @@ fn sweeps_impulses_and_profiles_are_as_written() {
     assert!((braking.at(9.0).longitudinal_mps2 + 6.0).abs() < 1e-9);
     let bend = load_disturbance(&file("cornering.toml"), 1, 0.001).unwrap();
     assert!((bend.at(5.0).lateral_mps2 - 4.0).abs() < 1e-9);
-    for name in ["pothole.toml"] {
-        load_disturbance(&file(name), 1, 0.001).unwrap_or_else(|e| panic!("{e}"));
-    }
+    let pothole =
+        load_disturbance(&file("pothole.toml"), 1, 0.001).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        pothole.at(2.06).heave_m < -0.025,
+        "the pothole's drop: {:?}",
+        pothole.at(2.06)
+    );
 }
 
 #[test]
