@@ -104,6 +104,13 @@ enum Command {
         /// Simulated time, s.
         #[arg(long, default_value_t = 8.0)]
         seconds: f64,
+        /// A disturbance file (`scenarios/disturbances/*.toml`): the car body's motion and
+        /// inertial loads.
+        #[arg(long)]
+        disturbance: Option<PathBuf>,
+        /// Seed of the disturbance's random road (the default is named on standard error).
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     States {
@@ -197,7 +204,12 @@ fn main() -> ExitCode {
             commands,
         )
         .and_then(generate::run),
-        Command::Sim { cockpit, seconds } => sim::run(&cockpit, seconds),
+        Command::Sim {
+            cockpit,
+            seconds,
+            disturbance,
+            seed,
+        } => sim::run(&cockpit, seconds, disturbance.as_deref(), seed),
         Command::Characterize { cockpit, out } => characterize::run(&cockpit, &out),
         Command::Verify {
             system,

@@ -1,13 +1,20 @@
 //! `chauffeur sim COCKPIT.toml`.
 
 use crate::output::{self, Failure};
+use chauffeur_grammar::generator::DEFAULT_SEED;
 use chauffeur_physics::cockpit::load_cockpit;
+use chauffeur_physics::disturbance::load_disturbance;
 use chauffeur_physics::robot::load_kinematics;
 use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
 use std::path::Path;
 use std::process::ExitCode;
 
-pub fn run(cockpit_path: &Path, seconds: f64) -> Result<ExitCode, Failure> {
+pub fn run(
+    cockpit_path: &Path,
+    seconds: f64,
+    disturbance: Option<&Path>,
+    seed: Option<u64>,
+) -> Result<ExitCode, Failure> {
     if !(seconds.is_finite() && seconds > 0.0) {
         return Err(Failure::Message(format!(
             "--seconds must be a positive number, found {seconds}"
@@ -21,8 +28,24 @@ pub fn run(cockpit_path: &Path, seconds: f64) -> Result<ExitCode, Failure> {
         ))
     })?;
     let (robot, kinematics) = load_kinematics(&urdf).map_err(Failure::Message)?;
+    let disturbance = match disturbance {
+        Some(path) => {
+            let seed = seed.unwrap_or_else(|| {
+                eprintln!("chauffeur: disturbance with the default seed {DEFAULT_SEED} (choose one with --seed N)");
+                DEFAULT_SEED
+            });
+            Some(load_disturbance(path, seed, 0.001).map_err(|e| Failure::Message(e.to_string()))?)
+        }
+        None if seed.is_some() => {
+            return Err(Failure::Message(
+                "--seed only seeds a disturbance; consider adding --disturbance FILE".into(),
+            ))
+        }
+        None => None,
+    };
     let config = SimConfig {
         seconds,
+        disturbance,
         ..SimConfig::default()
     };
     let show_progress = seconds > 3.0;

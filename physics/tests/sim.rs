@@ -39,3 +39,50 @@ fn same_inputs_same_state_after_5000_steps() {
         b.wheel_rms_error_deg.to_bits()
     );
 }
+
+#[test]
+fn a_pothole_shakes_the_car_and_the_hands_hold_on() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    let run = |seed: u64| {
+        let disturbance = chauffeur_physics::disturbance::load_disturbance(
+            &root.join("scenarios/disturbances/pothole.toml"),
+            seed,
+            0.001,
+        )
+        .unwrap();
+        let config = SimConfig {
+            seconds: 3.0,
+            disturbance: Some(disturbance),
+            ..SimConfig::default()
+        };
+        run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {})
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
+    let calm = run_wheel_sim(
+        &cockpit,
+        &robot,
+        &kinematics,
+        &SimConfig {
+            seconds: 3.0,
+            ..SimConfig::default()
+        },
+        |_| {},
+    )
+    .unwrap();
+    let shaken = run(1);
+    println!("calm {calm:?}\nshaken {shaken:?}");
+    assert!(shaken.grasp_slips.is_empty(), "{:?}", shaken.grasp_slips);
+    assert!(
+        shaken.max_squeeze_force_n > calm.max_squeeze_force_n,
+        "the pothole must load the grasps"
+    );
+    assert!(shaken.wheel_max_error_deg < 15.0, "{shaken:?}");
+    assert_eq!(run(1).state_hash, shaken.state_hash, "same seed, same run");
+    assert_ne!(
+        run(2).state_hash,
+        shaken.state_hash,
+        "another road, another run"
+    );
+}

@@ -70,6 +70,7 @@ impl Default for WheelParams {
 pub struct Wheel {
     params: WheelParams,
     body: RigidBodyHandle,
+    car: RigidBodyHandle,
     joint: ImpulseJointHandle,
     /// Column axis in the car frame, pointing from the wheel toward the driver.
     axis: Vector,
@@ -140,6 +141,7 @@ impl Wheel {
         Wheel {
             params,
             body,
+            car,
             joint,
             axis,
             angle_rad: 0.0,
@@ -173,9 +175,15 @@ impl Wheel {
         self.angle_rad
     }
 
-    /// Angular velocity about the column, rad/s.
+    /// The column axis in the world now (it moves with the car body).
+    fn world_axis(&self, world: &PhysicsWorld) -> Vector {
+        *world.bodies[self.car].rotation() * self.axis
+    }
+
+    /// Angular velocity about the column relative to the car, rad/s.
     pub fn angular_velocity(&self, world: &PhysicsWorld) -> f64 {
-        world.bodies[self.body].angvel().dot(self.axis) as f64
+        let relative = world.bodies[self.body].angvel() - world.bodies[self.car].angvel();
+        relative.dot(self.world_axis(world)) as f64
     }
 
     /// The road wheels' angle, rad: the wheel angle over the steering ratio.
@@ -208,15 +216,18 @@ impl Wheel {
     /// Applies this step's torques (call before the world steps).
     pub fn apply(&self, world: &mut PhysicsWorld, applied_nm: f64) {
         let torque = self.torque(world, applied_nm);
+        let axis = self.world_axis(world);
         let body = &mut world.bodies[self.body];
         body.reset_torques(false);
-        body.add_torque(self.axis * torque as Real, true);
+        body.add_torque(axis * torque as Real, true);
     }
 
     /// Updates the unwrapped angle from the body's rotation (call after the world steps).
     pub fn update(&mut self, world: &PhysicsWorld) {
         let rotation = *world.bodies[self.body].rotation();
-        let relative = self.rest.inverse() * rotation;
+        // Relative to the car body, which may be pitching and rolling.
+        let rest = *world.bodies[self.car].rotation() * self.rest;
+        let relative = rest.inverse() * rotation;
         let (axis, angle) = relative.to_axis_angle();
         // About local z (= the column); the sign follows the axis's z.
         let wrapped = (angle as f64) * (axis.z as f64).signum();

@@ -24,6 +24,8 @@ pub struct ActuatedJoint {
 /// Handles of the robot in a world.
 #[derive(Clone, Debug)]
 pub struct RobotBody {
+    /// The fixed root of each multibody (the pelvis and its two copies for the legs).
+    roots: Vec<RigidBodyHandle>,
     joints: Vec<ActuatedJoint>,
     joint_index: HashMap<String, usize>,
     links: HashMap<String, RigidBodyHandle>,
@@ -59,6 +61,7 @@ impl RobotBody {
         );
         let mut joints = Vec::new();
         let mut links = HashMap::new();
+        let mut roots = Vec::new();
         for (part, is_leg_part) in [(upper, false), (left, true), (right, true)] {
             let options = UrdfLoaderOptions {
                 make_roots_fixed: true,
@@ -86,6 +89,11 @@ impl RobotBody {
                 &mut world.multibody_joints,
                 UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
             );
+            for (name, link) in link_names.iter().zip(&handles.links) {
+                if name == "base_link" {
+                    roots.push(link.body);
+                }
+            }
             for (name, link) in link_names.into_iter().zip(&handles.links) {
                 // The legs' pelvis copies are only anchors; the upper body's is the pelvis.
                 if !(is_leg_part && name == "base_link") {
@@ -115,12 +123,28 @@ impl RobotBody {
             .map(|(i, j)| (j.name.clone(), i))
             .collect();
         let body = RobotBody {
+            roots,
             joints,
             joint_index,
             links,
         };
         body.configure_motors(world, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
         body
+    }
+
+    /// Lets the pelvis move with the car: every root becomes kinematic, to be placed each step
+    /// with [`RobotBody::move_pelvis`].
+    pub fn make_pelvis_kinematic(&self, world: &mut PhysicsWorld) {
+        for &root in &self.roots {
+            world.bodies[root].set_body_type(RigidBodyType::KinematicPositionBased, true);
+        }
+    }
+
+    /// Where the pelvis goes at the end of this step (every multibody root with it).
+    pub fn move_pelvis(&self, world: &mut PhysicsWorld, pose: Pose) {
+        for &root in &self.roots {
+            world.bodies[root].set_next_kinematic_position(pose);
+        }
     }
 
     /// The actuated joints.
