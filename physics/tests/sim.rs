@@ -86,3 +86,25 @@ fn a_pothole_shakes_the_car_and_the_hands_hold_on() {
         "another road, another run"
     );
 }
+
+#[test]
+fn a_weak_grip_slips_and_the_slip_is_reported() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    // A grip far weaker than the forces of turning the wheel: both hands let go early.
+    let config = SimConfig {
+        seconds: 2.0,
+        grip_strength_n: 1.0,
+        slip_time_s: 0.02,
+        ..SimConfig::default()
+    };
+    let summary = run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap();
+    assert!(!summary.grasp_slips.is_empty(), "{summary:?}");
+    for slip in &summary.grasp_slips {
+        assert!(slip.hand == "left" || slip.hand == "right");
+        assert!(slip.force_n > 1.0 && slip.time_s >= 0.02, "{slip:?}");
+    }
+    // With the hands off, the wheel no longer follows the command.
+    assert!(summary.wheel_max_error_deg > 10.0, "{summary:?}");
+}
