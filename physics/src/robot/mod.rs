@@ -14,10 +14,51 @@ pub use body::{
 pub use ik::{solve, Chain, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};
 
-/// Reads a URDF file and builds its kinematic tree; errors name the file.
+/// Reads a URDF file and builds its kinematic tree. Errors are `file:line:col: error: …`:
+/// malformed XML at the place the parser stopped; a bad value or an unknown link at the element
+/// or value that holds it (the start of the file when it cannot be placed).
 pub fn load_kinematics(path: &std::path::Path) -> Result<(urdf_rs::Robot, Kinematics), String> {
-    let robot = urdf_rs::read_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let kinematics =
-        Kinematics::from_robot(&robot).map_err(|e| format!("{}: {e}", path.display()))?;
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{shown}: error: cannot read the URDF: {e}"))?;
+    let at = |offset: usize, message: &str| {
+        let before = &text[..offset.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        format!("{shown}:{line}:{col}: error: {message}")
+    };
+    // Well-formedness first: quick-xml says where it stopped.
+    let mut reader = quick_xml::Reader::from_str(&text);
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(_) => {}
+            Err(e) => {
+                return Err(at(
+                    reader.error_position() as usize,
+                    &format!("malformed XML: {e}"),
+                ))
+            }
+        }
+    }
+    let robot = urdf_rs::read_from_string(&text).map_err(|e| {
+        let message = e.to_string();
+        // urdf-rs quotes a bad value as "for [value]": point at it.
+        let offset = message
+            .rsplit_once("for [")
+            .and_then(|(_, rest)| rest.strip_suffix(']'))
+            .and_then(|value| text.find(value))
+            .unwrap_or(0);
+        at(offset, &format!("invalid URDF: {message}"))
+    })?;
+    let kinematics = Kinematics::from_robot(&robot).map_err(|message| {
+        // Our messages name a joint or link in backquotes: point at its element.
+        let offset = message
+            .split('`')
+            .nth(1)
+            .and_then(|name| text.find(&format!("\"{name}\"")))
+            .map_or(0, |quote| text[..quote].rfind('<').unwrap_or(quote));
+        at(offset, &message)
+    })?;
     Ok((robot, kinematics))
 }
