@@ -31,6 +31,9 @@ pub struct SimConfig {
     pub slip_time_s: f64,
     /// The car body's motion and inertial loads, if any (see [`crate::disturbance`]).
     pub disturbance: Option<Disturbance>,
+    /// Rapier's solver iterations per step (its default is 4); the step's cost is about
+    /// proportional to them.
+    pub solver_iterations: usize,
 }
 
 impl Default for SimConfig {
@@ -43,6 +46,7 @@ impl Default for SimConfig {
             grip_strength_n: 150.0,
             slip_time_s: 0.05,
             disturbance: None,
+            solver_iterations: 4,
         }
     }
 }
@@ -342,6 +346,7 @@ pub fn run_wheel_sim(
         pelvis,
     } = &mut sim;
     let ik = IkConfig::default();
+    world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
 
     let steps = (config.seconds / dt).round() as usize;
     let control_every = ((1.0 / config.control_hz) / dt).round().max(1.0) as usize;
