@@ -69,7 +69,7 @@ impl RobotBody {
                 collider_blueprint: ColliderBuilder::default().density(0.0).collision_groups(
                     InteractionGroups::new(
                         ROBOT_GROUP,
-                        Group::ALL.difference(WHEEL_GROUP),
+                        Group::ALL.difference(WHEEL_GROUP).difference(ROBOT_GROUP),
                         InteractionTestMode::And,
                     ),
                 ),
