@@ -66,6 +66,8 @@ impl RobotBody {
             let options = UrdfLoaderOptions {
                 make_roots_fixed: true,
                 shift: pelvis,
+                // The robot's parts never touch each other (as one multibody with self-contacts
+                // disabled would not) nor the rim: only the cockpit's other parts, the pedals.
                 collider_blueprint: ColliderBuilder::default().density(0.0).collision_groups(
                     InteractionGroups::new(
                         ROBOT_GROUP,
