@@ -17,12 +17,37 @@ fn fk(kinematics: &Kinematics, names: &[String], q: &[f64], frame: &str) -> Isom
     kinematics.pose(&values, frame).expect("frame")
 }
 
+fn right_arm(kinematics: &Kinematics) -> chauffeur_physics::robot::Chain {
+    kinematics
+        .chain("arm_right_1_joint", "hand_right_grasping_frame")
+        .unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+}
+
+/// Position-only IK with the default options, nothing else moving.
+fn solve_to(
+    kinematics: &Kinematics,
+    chain: &chauffeur_physics::robot::Chain,
+    target: &Isometry3<f64>,
+    warm: &[f64],
+) -> Result<chauffeur_physics::robot::IkSolution, chauffeur_physics::robot::Unreachable> {
+    solve(
+        kinematics,
+        chain,
+        &HashMap::new(),
+        target,
+        warm,
+        &IkConfig::default(),
+    )
+}
+
 #[test]
 fn reachable_targets_are_reached_within_the_limits() {
     let kinematics = robot();
-    let chain = kinematics
-        .chain("arm_right_1_joint", "hand_right_grasping_frame")
-        .unwrap();
+    let chain = right_arm(&kinematics);
     assert_eq!(chain.len(), 7);
     // Deterministic pseudo-random poses inside the limits (an LCG: no dependency needed).
     let mut state = 12345u64;
@@ -122,9 +147,7 @@ fn the_anchor_driving_posture_grips_the_rim_at_nine_and_three() {
     // rim plane's normal tilts back from +x by 25°, so 9 and 3 o'clock are ±0.185 along y.
     let kinematics = robot();
     let anchor = [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023];
-    let chain = kinematics
-        .chain("arm_right_1_joint", "hand_right_grasping_frame")
-        .unwrap();
+    let chain = right_arm(&kinematics);
     let at = fk(
         &kinematics,
         chain.joint_names(),
@@ -158,22 +181,8 @@ fn the_anchor_driving_posture_grips_the_rim_at_nine_and_three() {
 #[test]
 fn an_unreachable_target_is_an_error_with_its_residual() {
     let kinematics = robot();
-    let chain = kinematics
-        .chain("arm_right_1_joint", "hand_right_grasping_frame")
-        .unwrap();
-    let far = Isometry3::from_parts(
-        Translation3::new(1.5, -0.2, 0.4),
-        UnitQuaternion::identity(),
-    );
-    let error = solve(
-        &kinematics,
-        &chain,
-        &HashMap::new(),
-        &far,
-        &[0.0; 7],
-        &IkConfig::default(),
-    )
-    .unwrap_err();
+    let chain = right_arm(&kinematics);
+    let error = solve_to(&kinematics, &chain, &at(1.5, -0.2, 0.4), &[0.0; 7]).unwrap_err();
     // The shoulder centre is at (0, -0.21, 0.406) and the straight arm reaches 0.665 m.
     assert!((0.8..0.9).contains(&error.best.residual_m), "{error}");
     assert!(
@@ -203,22 +212,8 @@ fn a_chain_that_does_not_exist_is_named() {
 fn a_singular_start_falls_back_to_mid_range() {
     // From zero the arm hangs straight with the elbow at its limit: plain DLS stalls there.
     let kinematics = robot();
-    let chain = kinematics
-        .chain("arm_right_1_joint", "hand_right_grasping_frame")
-        .unwrap();
-    let target = Isometry3::from_parts(
-        Translation3::new(0.46, -0.185, 0.28),
-        UnitQuaternion::identity(),
-    );
-    let solution = solve(
-        &kinematics,
-        &chain,
-        &HashMap::new(),
-        &target,
-        &[0.0; 7],
-        &IkConfig::default(),
-    )
-    .unwrap();
+    let chain = right_arm(&kinematics);
+    let solution = solve_to(&kinematics, &chain, &at(0.46, -0.185, 0.28), &[0.0; 7]).unwrap();
     assert!(solution.residual_m < 1e-4, "{solution:?}");
     assert!(
         solution.iterations > IkConfig::default().max_iters,
