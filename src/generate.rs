@@ -166,11 +166,7 @@ pub fn run(settings: Settings) -> Result<ExitCode, Failure> {
                     ),
                     IgnoreReason::UnknownCommand => String::new(),
                 };
-                format!(
-                    "{{\"command\":{},\"accepted\":false,\"reason\":{}{valid},\"emitted\":[]}}",
-                    json_string(command),
-                    json_string(reason.as_str())
-                )
+                output::ignored_line(command, reason.as_str(), &valid, false)
             }
         };
         output::line(&mut out, &line)
@@ -280,11 +276,7 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
                         json_string(command)
                     ),
                 };
-                format!(
-                    "{{\"command\":{},\"accepted\":false,\"reason\":{}{detail},\"dispatched\":[],\"emitted\":[]}}",
-                    json_string(command),
-                    json_string(reason.as_str())
-                )
+                output::ignored_line(command, reason.as_str(), &detail, true)
             }
         };
         output::line(&mut out, &line)

@@ -38,3 +38,14 @@ pub fn json_strings<'a>(items: impl IntoIterator<Item = &'a str>) -> String {
     let items: Vec<String> = items.into_iter().map(json_string).collect();
     format!("[{}]", items.join(","))
 }
+
+/// The transcript line of an ignored command: `detail` holds the reason's extra fields
+/// (each starting with a comma); a system's line also carries an empty `dispatched`.
+pub fn ignored_line(command: &str, reason: &str, detail: &str, system: bool) -> String {
+    let dispatched = if system { ",\"dispatched\":[]" } else { "" };
+    format!(
+        "{{\"command\":{},\"accepted\":false,\"reason\":{}{detail}{dispatched},\"emitted\":[]}}",
+        json_string(command),
+        json_string(reason)
+    )
+}

@@ -46,6 +46,21 @@ pub struct Path {
     pub choices: Vec<usize>,
 }
 
+impl Path {
+    /// This path followed by one more command (if any) and its choices.
+    fn then(&self, command: Option<&str>, choices: &[usize]) -> Path {
+        Path {
+            commands: self
+                .commands
+                .iter()
+                .cloned()
+                .chain(command.map(str::to_string))
+                .collect(),
+            choices: self.choices.iter().chain(choices).copied().collect(),
+        }
+    }
+}
+
 /// A reachable model violation with a shortest way to it.
 #[derive(Clone, Debug)]
 pub struct Finding {
@@ -174,22 +189,21 @@ pub fn verify(
     let mut accepted_somewhere = vec![false; commands.len()];
     let mut can_finish: Vec<bool> = Vec::new();
     let mut queue = VecDeque::from([0usize]);
-    let mut record =
-        |violations: Vec<Violation>, path: &dyn Fn() -> Path, at_end: bool, report: &mut Report| {
-            for violation in violations {
-                let key = (
-                    violation.kind.as_str().to_string(),
-                    violation.terminal.clone(),
-                );
-                if seen_violations.insert(key, ()).is_none() {
-                    report.violations.push(Finding {
-                        violation,
-                        path: path(),
-                        at_end,
-                    });
-                }
+    let mut record = |violations: Vec<Violation>, path: Path, at_end: bool, report: &mut Report| {
+        for violation in violations {
+            let key = (
+                violation.kind.as_str().to_string(),
+                violation.terminal.clone(),
+            );
+            if seen_violations.insert(key, ()).is_none() {
+                report.violations.push(Finding {
+                    violation,
+                    path: path.clone(),
+                    at_end,
+                });
             }
-        };
+        }
+    };
     while let Some(idx) = queue.pop_front() {
         if idx % 1000 == 0 {
             progress(nodes.len(), report.n_transitions);
@@ -207,21 +221,11 @@ pub fn verify(
             finishes = true;
             referee.set_model(model.clone());
             let (_, violations) = referee.apply(&emitted_names(system, &ending))?;
-            let base = path_to(&nodes, idx);
-            record(
-                violations,
-                &|| Path {
-                    commands: base.commands.clone(),
-                    choices: base
-                        .choices
-                        .iter()
-                        .copied()
-                        .chain(choices.iter().copied())
-                        .collect(),
-                },
-                true,
-                &mut report,
-            );
+            // The path is only walked back when there is something to report.
+            if !violations.is_empty() {
+                let path = path_to(&nodes, idx).then(None, &choices);
+                record(violations, path, true, &mut report);
+            }
         }
         can_finish.push(finishes);
         for (command_idx, command) in commands.iter().enumerate() {
@@ -236,26 +240,8 @@ pub fn verify(
                 referee.set_model(model.clone());
                 let (_, violations) = referee.apply(&emitted_names(system, &reaction))?;
                 if !violations.is_empty() {
-                    let base = path_to(&nodes, idx);
-                    record(
-                        violations,
-                        &|| Path {
-                            commands: base
-                                .commands
-                                .iter()
-                                .cloned()
-                                .chain([command.clone()])
-                                .collect(),
-                            choices: base
-                                .choices
-                                .iter()
-                                .copied()
-                                .chain(choices.iter().copied())
-                                .collect(),
-                        },
-                        false,
-                        &mut report,
-                    );
+                    let path = path_to(&nodes, idx).then(Some(command), &choices);
+                    record(violations, path, false, &mut report);
                 }
                 let key = (next_state, referee.model().clone());
                 let next = match index.get(&key) {
