@@ -264,34 +264,14 @@ pub fn check_system_source(file: SourceFile, base: &Path) -> SystemReport {
             continue;
         }
         names.insert(name.clone(), name_span);
-        let grammar_path: PathBuf = base.join(entry.grammar.get_ref());
-        let report = match SourceFile::read(&grammar_path) {
-            Ok(grammar_file) => check(grammar_file),
-            Err(io_error) => {
-                error(
-                    &file,
-                    Diagnostic::new(
-                        Code::CannotRead,
-                        format!(
-                            "cannot read grammar `{}` of component `{name}`: {io_error}",
-                            grammar_path.display()
-                        ),
-                        Label::new(span(entry.grammar.span()), "this file"),
-                    )
-                    .with_help("grammar paths are relative to the system file's folder"),
-                );
-                failed = true;
-                continue;
-            }
-        };
-        for diagnostic in report.diagnostics() {
-            error(report.file(), diagnostic.clone());
-        }
-        match report.grammar() {
-            Some(grammar) => components.push(Component {
-                name,
-                grammar: grammar.clone(),
-            }),
+        match check_named_grammar(
+            &file,
+            base,
+            &entry.grammar,
+            &format!("grammar `{{}}` of component `{name}`"),
+            &mut error,
+        ) {
+            Some(grammar) => components.push(Component { name, grammar }),
             None => failed = true,
         }
     }
@@ -400,53 +380,36 @@ pub fn check_system_source(file: SourceFile, base: &Path) -> SystemReport {
     let mut central = None;
     let mut dispatch = Vec::new();
     if let Some(central_path) = &parsed.central {
-        let path = base.join(central_path.get_ref());
-        match SourceFile::read(&path) {
-            Err(io_error) => {
-                error(
-                    &file,
-                    Diagnostic::new(
-                        Code::CannotRead,
-                        format!(
-                            "cannot read the central grammar `{}`: {io_error}",
-                            path.display()
-                        ),
-                        Label::new(span(central_path.span()), "this file"),
-                    )
-                    .with_help("grammar paths are relative to the system file's folder"),
-                );
-                failed = true;
-            }
-            Ok(central_file) => {
-                let report = check(central_file);
-                for diagnostic in report.diagnostics() {
-                    error(report.file(), diagnostic.clone());
-                }
-                match report.grammar() {
-                    None => failed = true,
-                    Some(grammar) => {
-                        for t in 0..grammar.n_terminals() {
-                            let name = grammar.terminal_name(TerminalId::new(t)).to_string();
-                            if !commands.contains_key(&name) && !failed {
-                                let at = first_use(grammar, TerminalId::new(t));
-                                let mut diagnostic = Diagnostic::new(
-                                    Code::UnknownDispatch,
-                                    format!("central terminal '{name}' is not a component command"),
-                                    Label::new(at, "dispatched here"),
-                                );
-                                diagnostic = match name.split_once('.') {
+        match check_named_grammar(
+            &file,
+            base,
+            central_path,
+            "the central grammar `{}`",
+            &mut error,
+        ) {
+            None => failed = true,
+            Some(owned) => {
+                let grammar = &owned;
+                for t in 0..grammar.n_terminals() {
+                    let name = grammar.terminal_name(TerminalId::new(t)).to_string();
+                    if !commands.contains_key(&name) && !failed {
+                        let at = first_use(grammar, TerminalId::new(t));
+                        let mut diagnostic = Diagnostic::new(
+                            Code::UnknownDispatch,
+                            format!("central terminal '{name}' is not a component command"),
+                            Label::new(at, "dispatched here"),
+                        );
+                        diagnostic = match name.split_once('.') {
                                     Some((component, command)) if shared_targets_contains(&commands, command) => diagnostic
                                         .with_help(format!("`{command}` is shared: dispatch it as '{command}', and every component that shares it receives it (not only `{component}`)")),
                                     _ => diagnostic.with_help("central terminals are component commands, qualified as 'wheel.ToLeft', or shared commands such as 'WorkWithLever'"),
                                 };
-                                error(grammar.source(), diagnostic);
-                                failed = true;
-                            }
-                            dispatch.push(name);
-                        }
-                        central = Some(grammar.clone());
+                        error(grammar.source(), diagnostic);
+                        failed = true;
                     }
+                    dispatch.push(name);
                 }
+                central = Some(grammar.clone());
             }
         }
     }
@@ -482,4 +445,37 @@ fn first_use(grammar: &Grammar, terminal: TerminalId) -> Span {
         .flat_map(|p| p.rhs().iter().zip(p.rhs_spans()))
         .find(|(symbol, _)| **symbol == crate::ir::Symbol::Terminal(terminal))
         .map_or(Span::new(0, 0), |(_, span)| *span)
+}
+
+/// Reads and checks a grammar named in the system file (its path relative to `base`), reporting
+/// an unreadable file at the name in the system file and the grammar's own diagnostics in its
+/// file. `what` describes it in messages, with `{}` for the path. `None` if anything is wrong.
+fn check_named_grammar(
+    system_file: &SourceFile,
+    base: &Path,
+    path: &Spanned<String>,
+    what: &str,
+    error: &mut dyn FnMut(&SourceFile, Diagnostic),
+) -> Option<Grammar> {
+    let full: PathBuf = base.join(path.get_ref());
+    let report = match SourceFile::read(&full) {
+        Ok(grammar_file) => check(grammar_file),
+        Err(io_error) => {
+            let described = what.replace("{}", &full.display().to_string());
+            error(
+                system_file,
+                Diagnostic::new(
+                    Code::CannotRead,
+                    format!("cannot read {described}: {io_error}"),
+                    Label::new(span(path.span()), "this file"),
+                )
+                .with_help("grammar paths are relative to the system file's folder"),
+            );
+            return None;
+        }
+    };
+    for diagnostic in report.diagnostics() {
+        error(report.file(), diagnostic.clone());
+    }
+    report.grammar().cloned()
 }
