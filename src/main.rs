@@ -111,6 +111,14 @@ enum Command {
         /// Seed of the disturbance's random road (the default is named on standard error).
         #[arg(long)]
         seed: Option<u64>,
+        /// Rapier's solver iterations (substeps) per 1 ms step: the cost is about proportional
+        /// to them; fewer let the two grasps' loop be solved less exactly.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..=64))]
+        solver_iterations: u64,
+        /// Simulate the torso's two joints driven by their motors instead of held upright
+        /// (about twice the cost per step: both arms then share one 16-DoF multibody).
+        #[arg(long)]
+        drive_torso: bool,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     States {
@@ -209,7 +217,18 @@ fn main() -> ExitCode {
             seconds,
             disturbance,
             seed,
-        } => sim::run(&cockpit, seconds, disturbance.as_deref(), seed),
+            solver_iterations,
+            drive_torso,
+        } => sim::run(
+            &cockpit,
+            seconds,
+            disturbance.as_deref(),
+            seed,
+            sim::Physics {
+                solver_iterations: solver_iterations as usize,
+                lock_torso: !drive_torso,
+            },
+        ),
         Command::Characterize { cockpit, out } => characterize::run(&cockpit, &out),
         Command::Verify {
             system,

@@ -9,11 +9,18 @@ use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
 use std::path::Path;
 use std::process::ExitCode;
 
+/// How the physics is set up (the options that trade accuracy for speed).
+pub struct Physics {
+    pub solver_iterations: usize,
+    pub lock_torso: bool,
+}
+
 pub fn run(
     cockpit_path: &Path,
     seconds: f64,
     disturbance: Option<&Path>,
     seed: Option<u64>,
+    physics: Physics,
 ) -> Result<ExitCode, Failure> {
     if !(seconds.is_finite() && seconds > 0.0) {
         return Err(Failure::Message(format!(
@@ -46,6 +53,8 @@ pub fn run(
     let config = SimConfig {
         seconds,
         disturbance,
+        solver_iterations: physics.solver_iterations,
+        lock_torso: physics.lock_torso,
         ..SimConfig::default()
     };
     let show_progress = seconds > 3.0;

@@ -1,20 +1,21 @@
 //! `step`: one 1 kHz physics step of the full world — the seated robot (torso, both arms,
-//! both legs), the steering wheel, both hands grasping the rim — in µs, with the settings
-//! tried printed side by side.
+//! both legs), the steering wheel, both hands grasping the rim — in µs, with each setting tried
+//! printed side by side (see `benches/README.md` for the figures and what they cost).
 
 use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_physics::robot::load_kinematics;
-use chauffeur_physics::sim::WheelSim;
+use chauffeur_physics::sim::{SimConfig, WheelSim};
 use criterion::{criterion_group, criterion_main, Criterion};
+use rapier3d::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
-fn world() -> WheelSim {
+fn world(config: &SimConfig) -> WheelSim {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).expect("cockpit");
     let (robot, kinematics) =
         load_kinematics(&root.join("scenarios/robot/reemc.urdf")).expect("urdf");
-    WheelSim::new(&cockpit, &robot, &kinematics).expect("world")
+    WheelSim::new(&cockpit, &robot, &kinematics, config).expect("world")
 }
 
 fn per_step(sim: &mut WheelSim, n: usize) -> f64 {
@@ -25,25 +26,91 @@ fn per_step(sim: &mut WheelSim, n: usize) -> f64 {
     started.elapsed().as_secs_f64() * 1e6 / n as f64
 }
 
+fn no_sleeping(sim: &mut WheelSim) {
+    for (_, body) in sim.world.bodies.iter_mut() {
+        body.activation_mut().time_until_sleep = Real::MAX;
+    }
+}
+
+fn no_ccd(sim: &mut WheelSim) {
+    sim.world.integration_parameters.max_ccd_substeps = 0;
+}
+
+fn no_collision_groups(sim: &mut WheelSim) {
+    for (_, collider) in sim.world.colliders.iter_mut() {
+        collider.set_collision_groups(InteractionGroups::all());
+    }
+}
+
+type Tweak = fn(&mut WheelSim);
+
 fn step(c: &mut Criterion) {
     println!();
-    println!("step: µs per 1 kHz step (mean of 2,000 steps after 200 to settle)");
-    let settings = [
-        ("default (4 solver iterations)", None),
-        ("2 solver iterations", Some(2)),
-        ("1 solver iteration", Some(1)),
-        ("8 solver iterations", Some(8)),
+    println!("step: µs per 1 kHz step, mean of 2,000 steps after 200 to settle (legs awake),");
+    println!("then of 2,000 more after 3 s (idle legs asleep)");
+    let driven = SimConfig {
+        lock_torso: false,
+        ..SimConfig::default()
+    };
+    let iterations = |n: usize, lock_torso: bool| SimConfig {
+        solver_iterations: n,
+        lock_torso,
+        ..SimConfig::default()
+    };
+    let settings: [(&str, SimConfig, Option<Tweak>); 11] = [
+        ("torso driven, 4 iterations", iterations(4, false), None),
+        ("torso driven, 2 iterations", driven.clone(), None),
+        ("torso driven, 1 iteration", iterations(1, false), None),
+        ("torso locked, 4 iterations", iterations(4, true), None),
+        (
+            "torso locked, 2 iterations (default)",
+            SimConfig::default(),
+            None,
+        ),
+        ("torso locked, 1 iteration", iterations(1, true), None),
+        (
+            "default, sleeping off",
+            SimConfig::default(),
+            Some(no_sleeping),
+        ),
+        ("default, CCD off", SimConfig::default(), Some(no_ccd)),
+        (
+            "default, no collision groups",
+            SimConfig::default(),
+            Some(no_collision_groups),
+        ),
+        (
+            "1 iteration, sleeping off",
+            iterations(1, true),
+            Some(no_sleeping),
+        ),
+        ("1 iteration, CCD off", iterations(1, true), Some(no_ccd)),
     ];
-    for (name, iterations) in settings {
-        let mut sim = world();
-        if let Some(n) = iterations {
-            sim.world.integration_parameters.num_solver_iterations = n;
+    println!("  {:<38} {:>7} {:>7}", "setting", "awake", "asleep");
+    for (name, config, tweak) in settings {
+        let mut sim = world(&config);
+        if let Some(tweak) = tweak {
+            tweak(&mut sim);
         }
         per_step(&mut sim, 200);
-        println!("  {name:<32} {:>7.1}", per_step(&mut sim, 2000));
+        let awake = per_step(&mut sim, 2000);
+        per_step(&mut sim, 1000);
+        let asleep = per_step(&mut sim, 2000);
+        println!("  {name:<38} {awake:>7.1} {asleep:>7.1}");
     }
-    let mut sim = world();
-    c.bench_function("step/full_world", |b| b.iter(|| sim.physics_step()));
+    let mut sim = world(&SimConfig::default());
+    no_sleeping(&mut sim);
+    c.bench_function("step/full_world_default_awake", |b| {
+        b.iter(|| sim.physics_step())
+    });
+    let mut sim = world(&SimConfig {
+        solver_iterations: 1,
+        ..SimConfig::default()
+    });
+    no_sleeping(&mut sim);
+    c.bench_function("step/full_world_1_iteration_awake", |b| {
+        b.iter(|| sim.physics_step())
+    });
 }
 
 criterion_group!(benches, step);

@@ -7,7 +7,7 @@
 use crate::cockpit::{CockpitConfig, Wheel};
 use crate::disturbance::Disturbance;
 use crate::robot::{
-    solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
+    solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, TORSO_JOINTS,
 };
 use rapier3d::na::{Isometry3, Translation3, UnitQuaternion, Vector3 as NaVector};
 use rapier3d::prelude::*;
@@ -31,9 +31,14 @@ pub struct SimConfig {
     pub slip_time_s: f64,
     /// The car body's motion and inertial loads, if any (see [`crate::disturbance`]).
     pub disturbance: Option<Disturbance>,
-    /// Rapier's solver iterations per step (its default is 4); the step's cost is about
-    /// proportional to them.
+    /// Rapier's solver iterations (substeps) per step (Rapier's default is 4); the step's
+    /// cost is about proportional to them. Each substep reassembles every multibody's mass
+    /// matrix, which is most of the cost.
     pub solver_iterations: usize,
+    /// Hold the torso's two joints rigid at zero (upright) instead of driving them by their
+    /// motors, so that each arm is its own 7-DoF multibody (see
+    /// [`RobotBody::insert_with_locked`]): about half the cost per step.
+    pub lock_torso: bool,
 }
 
 impl Default for SimConfig {
@@ -46,7 +51,8 @@ impl Default for SimConfig {
             grip_strength_n: 150.0,
             slip_time_s: 0.05,
             disturbance: None,
-            solver_iterations: 4,
+            solver_iterations: 2,
+            lock_torso: true,
         }
     }
 }
@@ -142,59 +148,40 @@ pub struct WheelSim {
     hands: Vec<Hand>,
     posture: HashMap<String, f64>,
     pelvis_iso: Isometry3<f64>,
-    /// The car body (kinematic with a moving base, fixed otherwise).
-    car: RigidBodyHandle,
-    /// The pelvis in the car frame.
-    pelvis: Pose,
 }
 
 impl WheelSim {
     /// Seats the robot, solves both hands onto the rim at 9 and 3 o'clock, places the arms there
     /// and grabs. Fails, naming the hand, if a grab point cannot be reached.
+    ///
+    /// From `config` it takes the solver iterations and the torso's locking. The world is the
+    /// car's frame: a disturbance moves it, and [`WheelSim::disturb`] applies the loads that
+    /// motion puts on every body.
     pub fn new(
         cockpit: &CockpitConfig,
         robot: &urdf_rs::Robot,
         kinematics: &Kinematics,
-    ) -> Result<WheelSim, SimError> {
-        WheelSim::build(cockpit, robot, kinematics, false)
-    }
-
-    /// Like [`WheelSim::new`], with the car body and the pelvis kinematic so that
-    /// [`WheelSim::disturb`] can move them. (Kept apart because kinematic roots cost Rapier
-    /// about 70 % more per step: 340 against 200 µs measured.)
-    pub fn with_moving_base(
-        cockpit: &CockpitConfig,
-        robot: &urdf_rs::Robot,
-        kinematics: &Kinematics,
-    ) -> Result<WheelSim, SimError> {
-        WheelSim::build(cockpit, robot, kinematics, true)
-    }
-
-    fn build(
-        cockpit: &CockpitConfig,
-        robot: &urdf_rs::Robot,
-        kinematics: &Kinematics,
-        moving_base: bool,
+        config: &SimConfig,
     ) -> Result<WheelSim, SimError> {
         let dt = 0.001;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = dt as Real;
-        let car = world.insert_body(if moving_base {
-            RigidBodyBuilder::kinematic_position_based()
-        } else {
-            RigidBodyBuilder::fixed()
-        });
+        let car = world.insert_body(RigidBodyBuilder::fixed());
         let wheel = Wheel::insert(&mut world, car, cockpit.wheel.clone());
         let [px, py, pz] = cockpit.seat.pelvis_m;
         let pelvis = Pose::from_parts(
             Vector::new(px as Real, py as Real, pz as Real),
             Rotation::from_rotation_z(cockpit.seat.yaw_deg.to_radians() as Real),
         );
-        let body = RobotBody::insert(&mut world, robot, pelvis);
-        if moving_base {
-            body.make_pelvis_kinematic(&mut world);
-        }
+        world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
+        let locked: HashMap<String, f64> = if config.lock_torso {
+            TORSO_JOINTS.iter().map(|j| (j.to_string(), 0.0)).collect()
+        } else {
+            HashMap::new()
+        };
+        let body = RobotBody::insert_with_locked(&mut world, robot, pelvis, &locked)
+            .map_err(|e| error(format!("cannot seat the robot: {e}")))?;
         // Seated: thighs forward, knees bent (PAL's chair_sit), torso upright.
         let mut posture: HashMap<String, f64> = HashMap::new();
         for side in ["left", "right"] {
@@ -279,15 +266,13 @@ impl WheelSim {
             hands,
             posture,
             pelvis_iso,
-            car,
-            pelvis,
         })
     }
 
-    /// Moves the car body (and the seated pelvis with it) to where a disturbance sample puts it
-    /// at the end of this step, and sets the inertial load of the car's acceleration.
-    pub fn disturb(&mut self, sample: &crate::disturbance::Sample) {
-        disturb(&mut self.world, &self.body, self.car, self.pelvis, sample);
+    /// Applies the loads of the car body's motion at time `t` (see [`car_frame_loads`]); call
+    /// after the wheel's own torques and before the step.
+    pub fn disturb(&mut self, disturbance: &Disturbance, t: f64) {
+        car_frame_loads(&mut self.world, self.wheel.body(), disturbance, t);
     }
 
     /// One physics step (1 ms): the wheel's own torques, Rapier, the wheel's angle.
@@ -298,27 +283,96 @@ impl WheelSim {
     }
 }
 
-/// See [`WheelSim::disturb`].
-fn disturb(
+/// The car body's motion at one time, in the car's frame: what the bodies inside feel.
+struct CarMotion {
+    /// Gravity less the car's linear acceleration, m/s².
+    apparent_gravity: Vector,
+    /// Angular velocity, rad/s.
+    omega: Vector,
+    /// Angular acceleration, rad/s².
+    alpha: Vector,
+}
+
+fn car_rotation(sample: &crate::disturbance::Sample) -> Rotation {
+    Rotation::from_rotation_x(sample.roll_rad as Real)
+        * Rotation::from_rotation_y(sample.pitch_rad as Real)
+}
+
+/// The car's angular velocity in its own frame between two samples `h` apart.
+fn car_omega(a: &crate::disturbance::Sample, b: &crate::disturbance::Sample, h: f64) -> Vector {
+    let relative = car_rotation(a).inverse() * car_rotation(b);
+    let (axis, angle) = relative.to_axis_angle();
+    axis * (angle / h as Real)
+}
+
+impl CarMotion {
+    /// Central differences of the disturbance's samples around `t` (they are smooth: sums of
+    /// sinusoids and cosine bumps, sampled at the 1 ms step).
+    fn at(disturbance: &Disturbance, t: f64) -> CarMotion {
+        let h = disturbance.dt;
+        let (before, now, after) = (
+            disturbance.at(t - h),
+            disturbance.at(t),
+            disturbance.at(t + h),
+        );
+        let heave_acc = (after.heave_m - 2.0 * now.heave_m + before.heave_m) / (h * h);
+        let rotation = car_rotation(&now);
+        // Gravity and the car's acceleration are level-road quantities; the body sees them
+        // rotated by its pitch and roll.
+        let level = Vector::new(
+            -now.longitudinal_mps2 as Real,
+            -now.lateral_mps2 as Real,
+            (-9.81 - heave_acc) as Real,
+        );
+        let omega_before = car_omega(&before, &now, h);
+        let omega_after = car_omega(&now, &after, h);
+        CarMotion {
+            apparent_gravity: rotation.inverse() * level,
+            omega: 0.5 * (omega_before + omega_after),
+            alpha: (omega_after - omega_before) / h as Real,
+        }
+    }
+}
+
+/// Simulates the car body's motion in the car's own frame: the cockpit and the pelvis stay
+/// fixed and every body feels the frame's loads — gravity less the car's acceleration, rotated
+/// by pitch and roll, plus the Euler, centrifugal and Coriolis forces of its rotation
+/// (`−m(α×r + ω×(ω×r) + 2ω×v)` at the centre of mass) and the Euler torque `−Iα`.
+///
+/// Chosen over moving the car body and the pelvis kinematically through the world: the robot's
+/// multibodies keep fixed roots (a kinematic root adds six degrees of freedom to each, about
+/// 70 % more per step), and the figures measured in the car, where the driver sits, come out
+/// directly. The torques quadratic in ω are left out (ω stays below about 0.1 rad/s on a road).
+///
+/// User forces and torques of every dynamic body are replaced, except the torque of
+/// `keep_torque` (the wheel, whose own torques are applied first).
+pub fn car_frame_loads(
     world: &mut PhysicsWorld,
-    body: &RobotBody,
-    car: RigidBodyHandle,
-    pelvis: Pose,
-    sample: &crate::disturbance::Sample,
+    keep_torque: RigidBodyHandle,
+    disturbance: &Disturbance,
+    t: f64,
 ) {
-    let car_pose = Pose::from_parts(
-        Vector::new(0.0, 0.0, sample.heave_m as Real),
-        Rotation::from_rotation_x(sample.roll_rad as Real)
-            * Rotation::from_rotation_y(sample.pitch_rad as Real),
-    );
-    world.bodies[car].set_next_kinematic_position(car_pose);
-    body.move_pelvis(world, car_pose * pelvis);
-    // Inside an accelerating car every body feels the opposite acceleration.
-    world.gravity = Vector::new(
-        -sample.longitudinal_mps2 as Real,
-        -sample.lateral_mps2 as Real,
-        -9.81,
-    );
+    let motion = CarMotion::at(disturbance, t);
+    world.gravity = motion.apparent_gravity;
+    let (omega, alpha) = (motion.omega, motion.alpha);
+    for (handle, body) in world.bodies.iter_mut() {
+        if !body.is_dynamic() {
+            continue;
+        }
+        let mass = body.mass();
+        let r = body.center_of_mass();
+        let v = body.linvel();
+        let force = -mass * (alpha.cross(r) + omega.cross(omega.cross(r)) + 2.0 * omega.cross(v));
+        let props = body.mass_properties().local_mprops;
+        let frame = *body.rotation() * props.principal_inertia_local_frame;
+        let euler = -(frame * (props.principal_inertia() * (frame.inverse() * alpha)));
+        body.reset_forces(false);
+        if handle != keep_torque {
+            body.reset_torques(false);
+        }
+        body.add_force(force, false);
+        body.add_torque(euler, false);
+    }
 }
 
 /// Runs the wheel turning; `progress` gets the simulated time now and then.
@@ -330,11 +384,7 @@ pub fn run_wheel_sim(
     mut progress: impl FnMut(f64),
 ) -> Result<SimSummary, SimError> {
     let dt = 0.001;
-    let mut sim = if config.disturbance.is_some() {
-        WheelSim::with_moving_base(cockpit, robot, kinematics)?
-    } else {
-        WheelSim::new(cockpit, robot, kinematics)?
-    };
+    let mut sim = WheelSim::new(cockpit, robot, kinematics, config)?;
     let WheelSim {
         world,
         wheel,
@@ -342,11 +392,8 @@ pub fn run_wheel_sim(
         hands,
         posture,
         pelvis_iso,
-        car,
-        pelvis,
     } = &mut sim;
     let ik = IkConfig::default();
-    world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
 
     let steps = (config.seconds / dt).round() as usize;
     let control_every = ((1.0 / config.control_hz) / dt).round().max(1.0) as usize;
@@ -390,10 +437,10 @@ pub fn run_wheel_sim(
                 progress(t);
             }
         }
-        if let Some(disturbance) = &config.disturbance {
-            disturb(world, body, *car, *pelvis, &disturbance.at(t + dt));
-        }
         wheel.apply(world, 0.0);
+        if let Some(disturbance) = &config.disturbance {
+            car_frame_loads(world, wheel.body(), disturbance, t);
+        }
         world.step();
         wheel.update(world);
         // Grasp forces and slips.

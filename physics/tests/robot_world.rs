@@ -30,21 +30,16 @@ fn pose() -> HashMap<String, f64> {
     q
 }
 
-#[test]
-fn a_configuration_puts_the_bodies_where_forward_kinematics_does() {
-    let (robot, kinematics) = load();
-    let mut world = PhysicsWorld::new();
-    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY);
-    assert_eq!(body.joints().len(), 28);
-    let q = pose();
-    body.set_configuration(&mut world, &q);
-    let expected = kinematics.poses(&q);
-    for link in [
-        "hand_right_palm_link",
-        "hand_left_palm_link",
-        "arm_left_4_link",
-        "leg_right_6_link",
-    ] {
+/// Each link's body is within 0.1 mm of where our forward kinematics puts it at `q`.
+fn assert_links_where_kinematics_puts_them(
+    world: &PhysicsWorld,
+    body: &RobotBody,
+    kinematics: &chauffeur_physics::robot::Kinematics,
+    q: &HashMap<String, f64>,
+    links: &[&str],
+) {
+    let expected = kinematics.poses(q);
+    for &link in links {
         let handle = body.link(link).unwrap_or_else(|| panic!("{link}"));
         let t = world.bodies[handle].translation();
         let e = expected[kinematics.link(link).expect("link")]
@@ -53,8 +48,30 @@ fn a_configuration_puts_the_bodies_where_forward_kinematics_does() {
         let error =
             ((t.x as f64 - e.x).powi(2) + (t.y as f64 - e.y).powi(2) + (t.z as f64 - e.z).powi(2))
                 .sqrt();
-        assert!(error < 1e-4, "{link}: rapier {t:?}, ours {e:?}");
+        assert!(error < 1e-4, "{link}: rapier {t:?}, ours {e:?} ({error} m)");
     }
+}
+
+#[test]
+fn a_configuration_puts_the_bodies_where_forward_kinematics_does() {
+    let (robot, kinematics) = load();
+    let mut world = PhysicsWorld::new();
+    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY).expect("robot");
+    assert_eq!(body.joints().len(), 28);
+    let q = pose();
+    body.set_configuration(&mut world, &q);
+    assert_links_where_kinematics_puts_them(
+        &world,
+        &body,
+        &kinematics,
+        &q,
+        &[
+            "hand_right_palm_link",
+            "hand_left_palm_link",
+            "arm_left_4_link",
+            "leg_right_6_link",
+        ],
+    );
     for (name, value) in &q {
         let angle = body.angle(&world, name).expect("joint");
         assert!((angle - value).abs() < 1e-5, "{name}: {angle} vs {value}");
@@ -67,7 +84,7 @@ fn the_motors_hold_the_seated_posture_against_gravity() {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -9.81);
     world.integration_parameters.dt = 0.001;
-    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY);
+    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY).expect("robot");
     let q = pose();
     body.set_configuration(&mut world, &q);
     body.set_targets(&mut world, &q, 20000.0, 300.0);
@@ -86,5 +103,68 @@ fn the_motors_hold_the_seated_posture_against_gravity() {
         "after 1 s, {} is {:.4} rad off",
         worst.0,
         worst.1
+    );
+}
+
+#[test]
+fn a_locked_torso_is_rigid_at_its_angles_and_the_arms_hang_from_it() {
+    let (robot, kinematics) = load();
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 0.001;
+    let locked: HashMap<String, f64> = [("torso_1_joint", -0.2), ("torso_2_joint", 0.1)]
+        .into_iter()
+        .map(|(n, v)| (n.to_string(), v))
+        .collect();
+    let body =
+        RobotBody::insert_with_locked(&mut world, &robot, Pose::IDENTITY, &locked).expect("robot");
+    assert_eq!(body.joints().len(), 26);
+    assert!(body.joint("torso_1_joint").is_none());
+    let mut q = pose();
+    q.extend(locked.clone());
+    body.set_configuration(&mut world, &q);
+    // Everything sits where our kinematics puts it with the torso at the locked angles: the
+    // torso's own links (now one fixed body) and the arms split off it.
+    assert_links_where_kinematics_puts_them(
+        &world,
+        &body,
+        &kinematics,
+        &q,
+        &[
+            "torso_2_link",
+            "arm_left_1_link",
+            "arm_right_4_link",
+            "hand_right_palm_link",
+            "leg_left_6_link",
+        ],
+    );
+    // The torso stays put under the arms' weight; the arms' motors hold as before.
+    let torso = body.link("torso_2_link").expect("torso");
+    let before = *world.bodies[torso].position();
+    body.set_targets(&mut world, &q, 20000.0, 300.0);
+    for _ in 0..1000 {
+        world.step();
+    }
+    let after = *world.bodies[torso].position();
+    assert!((after.translation - before.translation).length() < 1e-6);
+    assert!((after.rotation - before.rotation).length() < 1e-5);
+    for joint in body.joints() {
+        let error = (body.angle(&world, &joint.name).expect("joint")
+            - q.get(&joint.name).copied().unwrap_or(0.0))
+        .abs();
+        assert!(error < 0.02, "{} is {error:.4} rad off", joint.name);
+    }
+}
+
+#[test]
+fn locking_a_joint_the_robot_lacks_is_an_error_naming_it() {
+    let (robot, _) = load();
+    let mut world = PhysicsWorld::new();
+    let locked: HashMap<String, f64> = [("torso_9_joint".to_string(), 0.0)].into();
+    let error = RobotBody::insert_with_locked(&mut world, &robot, Pose::IDENTITY, &locked)
+        .expect_err("no such joint");
+    assert_eq!(
+        error,
+        "cannot lock `torso_9_joint`: the robot has no such joint"
     );
 }

@@ -2,6 +2,8 @@
 //! motors whose force is capped at the joint's effort limit, and the map from URDF joint
 //! and link names to Rapier's handles.
 
+use super::Kinematics;
+use rapier3d::na::{Isometry3, Unit, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::collections::HashMap;
@@ -24,8 +26,6 @@ pub struct ActuatedJoint {
 /// Handles of the robot in a world.
 #[derive(Clone, Debug)]
 pub struct RobotBody {
-    /// The fixed root of each multibody (the pelvis and its two copies for the legs).
-    roots: Vec<RigidBodyHandle>,
     joints: Vec<ActuatedJoint>,
     joint_index: HashMap<String, usize>,
     links: HashMap<String, RigidBodyHandle>,
@@ -35,37 +35,108 @@ pub struct RobotBody {
 /// through joints).
 pub const ROBOT_GROUP: Group = Group::GROUP_1;
 
+/// The torso joints of REEM-C, which [`RobotBody::insert_with_locked`] can lock.
+pub const TORSO_JOINTS: [&str; 2] = ["torso_1_joint", "torso_2_joint"];
+
 impl RobotBody {
-    /// Loads `robot` into `world` with its pelvis fixed at `pelvis`.
+    /// Loads `robot` into `world` with its pelvis fixed at `pelvis`, every revolute joint
+    /// driven by its motor.
     ///
-    /// With the pelvis fixed, the legs and the upper body interact only through the fixed base,
+    /// With the pelvis fixed, the limbs hanging from it interact only through the fixed base,
     /// so each leg is its own multibody (rooted at its own fixed copy of the pelvis, without
     /// colliders) and the torso with both arms another: the same dynamics as one 28-DoF tree,
     /// at a fraction of the cost (Rapier's multibody step grows faster than linearly with the
     /// degrees of freedom: 336 µs per step for the whole tree against 93 µs for the upper body
     /// alone, measured in release).
-    pub fn insert(world: &mut PhysicsWorld, robot: &urdf_rs::Robot, pelvis: Pose) -> RobotBody {
-        let is_leg = |name: &str| name.starts_with("leg_") || name.ends_with("_sole_link");
-        let upper = sub_robot(robot, |link| !is_leg(link), false);
-        let left = sub_robot(
-            robot,
-            |link| link == "base_link" || link.starts_with("leg_left_") || link == "left_sole_link",
-            true,
-        );
-        let right = sub_robot(
-            robot,
-            |link| {
-                link == "base_link" || link.starts_with("leg_right_") || link == "right_sole_link"
-            },
-            true,
-        );
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        robot: &urdf_rs::Robot,
+        pelvis: Pose,
+    ) -> Result<RobotBody, String> {
+        RobotBody::insert_with_locked(world, robot, pelvis, &HashMap::new())
+    }
+
+    /// Like [`RobotBody::insert`], with the named joints locked rigid at the given angles
+    /// (rad) instead of driven: a seated driver with its torso held upright, say.
+    ///
+    /// Everything rigidly attached to the fixed pelvis becomes one fixed body, and every limb
+    /// hanging from it its own multibody: with the torso locked, each arm is a 7-DoF multibody
+    /// instead of both sharing a 16-DoF one with the torso. Rapier assembles a multibody's mass
+    /// matrix from every link's full Jacobian (links × DoF² work, 65 % of a step measured under
+    /// callgrind), so the split arms cost a fraction of the whole upper body; with the torso
+    /// locked the split is exact, not an approximation. Fails naming a locked joint the robot
+    /// does not have or that is not revolute.
+    pub fn insert_with_locked(
+        world: &mut PhysicsWorld,
+        robot: &urdf_rs::Robot,
+        pelvis: Pose,
+        locked: &HashMap<String, f64>,
+    ) -> Result<RobotBody, String> {
+        let mut rigid = robot.clone();
+        for (name, &angle) in locked {
+            let joint = rigid
+                .joints
+                .iter_mut()
+                .find(|j| &j.name == name)
+                .ok_or_else(|| format!("cannot lock `{name}`: the robot has no such joint"))?;
+            if !matches!(joint.joint_type, urdf_rs::JointType::Revolute) {
+                return Err(format!("cannot lock `{name}`: it is not a revolute joint"));
+            }
+            lock_joint(joint, angle);
+        }
+        let kinematics = Kinematics::from_robot(&rigid)?;
+        let root = kinematics.root().to_string();
+        // The links rigidly attached to the root, and the limbs hanging from them.
+        let mut fixed: Vec<String> = vec![root.clone()];
+        let mut i = 0;
+        while i < fixed.len() {
+            for joint in &rigid.joints {
+                if joint.parent.link == fixed[i]
+                    && matches!(joint.joint_type, urdf_rs::JointType::Fixed)
+                {
+                    fixed.push(joint.child.link.clone());
+                }
+            }
+            i += 1;
+        }
+        let limbs: Vec<(String, String)> = rigid
+            .joints
+            .iter()
+            .filter(|j| fixed.contains(&j.parent.link) && !fixed.contains(&j.child.link))
+            .map(|j| (j.parent.link.clone(), j.child.link.clone()))
+            .collect();
+        let poses = kinematics.poses(&HashMap::new());
+        let pose_of = |link: &str| -> Pose {
+            let p = kinematics
+                .link(link)
+                .map_or(Isometry3::identity(), |i| poses[i]);
+            let t = p.translation.vector;
+            let q = p.rotation;
+            Pose::from_parts(
+                Vector::new(t.x as Real, t.y as Real, t.z as Real),
+                Rotation::from_xyzw(q.i as Real, q.j as Real, q.k as Real, q.w as Real),
+            )
+        };
+        let mut parts = vec![(
+            sub_robot(&rigid, |link| fixed.iter().any(|f| f == link), None),
+            root.clone(),
+        )];
+        for (parent, child) in &limbs {
+            let members = subtree(&rigid, child);
+            let part = sub_robot(
+                &rigid,
+                |link| link == parent || members.iter().any(|m| m == link),
+                Some(parent),
+            );
+            parts.push((part, parent.clone()));
+        }
         let mut joints = Vec::new();
         let mut links = HashMap::new();
-        let mut roots = Vec::new();
-        for (part, is_leg_part) in [(upper, false), (left, true), (right, true)] {
+        for (index, (part, part_root)) in parts.into_iter().enumerate() {
+            let offset = pose_of(&part_root);
             let options = UrdfLoaderOptions {
                 make_roots_fixed: true,
-                shift: pelvis,
+                shift: pelvis * offset,
                 // The robot's parts never touch each other (as one multibody with self-contacts
                 // disabled would not) nor the rim: only the cockpit's other parts, the pedals.
                 collider_blueprint: ColliderBuilder::default().density(0.0).collision_groups(
@@ -91,16 +162,12 @@ impl RobotBody {
                 &mut world.multibody_joints,
                 UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
             );
-            for (name, link) in link_names.iter().zip(&handles.links) {
-                if name == "base_link" {
-                    roots.push(link.body);
-                }
-            }
             for (name, link) in link_names.into_iter().zip(&handles.links) {
-                // The legs' pelvis copies are only anchors; the upper body's is the pelvis.
-                if !(is_leg_part && name == "base_link") {
-                    links.insert(name, link.body);
+                // A limb's root is only an anchor; the fixed part's root is the real link.
+                if index > 0 && name == part_root {
+                    continue;
                 }
+                links.insert(name, link.body);
             }
             for (urdf_idx, joint) in joint_indices.into_iter().zip(&handles.joints) {
                 let source = &part.joints[urdf_idx];
@@ -119,34 +186,26 @@ impl RobotBody {
                 });
             }
         }
+        // Joints in URDF order, whatever order the parts came in.
+        let order: HashMap<&str, usize> = robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.name.as_str(), i))
+            .collect();
+        joints.sort_by_key(|j| order.get(j.name.as_str()).copied().unwrap_or(usize::MAX));
         let joint_index = joints
             .iter()
             .enumerate()
             .map(|(i, j)| (j.name.clone(), i))
             .collect();
         let body = RobotBody {
-            roots,
             joints,
             joint_index,
             links,
         };
         body.configure_motors(world, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
-        body
-    }
-
-    /// Lets the pelvis move with the car: every root becomes kinematic, to be placed each step
-    /// with [`RobotBody::move_pelvis`].
-    pub fn make_pelvis_kinematic(&self, world: &mut PhysicsWorld) {
-        for &root in &self.roots {
-            world.bodies[root].set_body_type(RigidBodyType::KinematicPositionBased, true);
-        }
-    }
-
-    /// Where the pelvis goes at the end of this step (every multibody root with it).
-    pub fn move_pelvis(&self, world: &mut PhysicsWorld, pose: Pose) {
-        for &root in &self.roots {
-            world.bodies[root].set_next_kinematic_position(pose);
-        }
+        Ok(body)
     }
 
     /// The actuated joints.
@@ -245,23 +304,53 @@ impl RobotBody {
     }
 }
 
-/// The part of a robot made of the links `keep` accepts and the joints between them; with
-/// `bare_root`, the root link keeps its mass but loses its collision shapes.
+/// The part of a robot made of the links `keep` accepts and the joints between them; the
+/// `bare_root` link, if any, keeps its mass but loses its collision shapes (it is a copy).
 fn sub_robot(
     robot: &urdf_rs::Robot,
     keep: impl Fn(&str) -> bool,
-    bare_root: bool,
+    bare_root: Option<&str>,
 ) -> urdf_rs::Robot {
     let mut part = robot.clone();
     part.links.retain(|l| keep(&l.name));
     part.joints
         .retain(|j| keep(&j.child.link) && keep(&j.parent.link));
-    if bare_root {
-        if let Some(root) = part.links.iter_mut().find(|l| l.name == "base_link") {
+    if let Some(bare) = bare_root {
+        if let Some(root) = part.links.iter_mut().find(|l| l.name == bare) {
             root.collision.clear();
         }
     }
     part
+}
+
+/// Every link at or below `link`.
+fn subtree(robot: &urdf_rs::Robot, link: &str) -> Vec<String> {
+    let mut members = vec![link.to_string()];
+    let mut i = 0;
+    while i < members.len() {
+        for joint in &robot.joints {
+            if joint.parent.link == members[i] {
+                members.push(joint.child.link.clone());
+            }
+        }
+        i += 1;
+    }
+    members
+}
+
+/// Turns a revolute joint into a fixed one at `angle`: its origin takes the rotation.
+fn lock_joint(joint: &mut urdf_rs::Joint, angle: f64) {
+    let [x, y, z] = joint.origin.rpy.0;
+    let axis = Vector3::new(
+        joint.axis.xyz.0[0],
+        joint.axis.xyz.0[1],
+        joint.axis.xyz.0[2],
+    );
+    let rotation = UnitQuaternion::from_euler_angles(x, y, z)
+        * UnitQuaternion::from_axis_angle(&Unit::new_normalize(axis), angle);
+    let (roll, pitch, yaw) = rotation.euler_angles();
+    joint.origin.rpy = urdf_rs::Vec3([roll, pitch, yaw]);
+    joint.joint_type = urdf_rs::JointType::Fixed;
 }
 
 /// Default position gain of the joint motors, 1/s² (acceleration-based: about 22 Hz).

@@ -9,7 +9,8 @@ mod ik;
 mod kinematics;
 
 pub use body::{
-    ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, WHEEL_GROUP,
+    ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, TORSO_JOINTS,
+    WHEEL_GROUP,
 };
 pub use ik::{solve, Chain, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};

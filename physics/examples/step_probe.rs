@@ -1,0 +1,24 @@
+//! Steps the `step` benchmark's world (default settings) for profiling:
+//! `perf record cargo run --release -p chauffeur-physics --example step_probe -- [STEPS]`, or
+//! under `valgrind --tool=callgrind` for instruction counts that do not depend on the load.
+
+use chauffeur_physics::cockpit::load_cockpit;
+use chauffeur_physics::robot::load_kinematics;
+use chauffeur_physics::sim::{SimConfig, WheelSim};
+use std::path::Path;
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let steps: usize = std::env::args().nth(1).map_or(Ok(5000), |s| s.parse())?;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml"))?;
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf"))?;
+    let mut sim = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())?;
+    let started = Instant::now();
+    for _ in 0..steps {
+        sim.physics_step();
+    }
+    let us = started.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    println!("{us:.1} µs per step over {steps} steps");
+    Ok(())
+}
