@@ -2,10 +2,7 @@
 //! sweep, as a curve of (position, force or torque) points. What `chauffeur characterize`
 //! writes as CSV and plots.
 
-use crate::cockpit::{
-    CockpitConfig, GearLever, Handbrake, HandbrakeParams, LeverParams, Pedal, PedalKind,
-    PedalParams, Stalk, StalkParams, Wheel,
-};
+use crate::cockpit::{CockpitConfig, GearLever, Handbrake, Pedal, Stalk, Wheel};
 use rapier3d::prelude::*;
 
 /// One measured characteristic.
@@ -43,8 +40,7 @@ fn triangle(step: usize, n: usize, one_sided: bool) -> f64 {
     }
 }
 
-/// Every mechanism's characteristic; the wheel from the cockpit file, the others from their
-/// default designs.
+/// Every mechanism's characteristic, each with the cockpit file's parameters.
 pub fn characterize(config: &CockpitConfig) -> Vec<Curve> {
     let mut curves = Vec::new();
     // Wheel: applied torque against angle, over a slow ±8 N·m triangle (friction shows as
@@ -71,12 +67,12 @@ pub fn characterize(config: &CockpitConfig) -> Vec<Curve> {
         });
     }
     // Pedals: pad force against travel, pressed to the end and let up.
-    for (kind, name) in [
-        (PedalKind::Accelerator, "accelerator_force_travel"),
-        (PedalKind::Brake, "brake_force_travel"),
-        (PedalKind::Clutch, "clutch_force_travel"),
+    for (params, name) in [
+        (&config.accelerator, "accelerator_force_travel"),
+        (&config.brake, "brake_force_travel"),
+        (&config.clutch, "clutch_force_travel"),
     ] {
-        let params = PedalParams::default_for(kind);
+        let params = params.clone();
         let full = params.spring_torque(params.travel_rad)
             + params.mass_kg * 9.81 * params.arm_length_m
             + 1.0;
@@ -102,7 +98,7 @@ pub fn characterize(config: &CockpitConfig) -> Vec<Curve> {
     // Gear lever: a hand sweeping the knob slowly, across the gates in the neutral plane and
     // along the 3-4 gate; its torque is what the mechanism resists with.
     {
-        let p = LeverParams::default();
+        let p = config.gear_lever.clone();
         for (name, across) in [
             ("lever_select_across_gates", true),
             ("lever_shift_along_gate", false),
@@ -157,7 +153,7 @@ pub fn characterize(config: &CockpitConfig) -> Vec<Curve> {
     }
     // Stalk: torque against angle over a triangle past its breakaway.
     {
-        let p = StalkParams::default();
+        let p = config.stalk.clone();
         let (mut world, car) = world();
         let stalk = Stalk::insert(&mut world, car, p.clone());
         let n = 12_000;
@@ -179,7 +175,7 @@ pub fn characterize(config: &CockpitConfig) -> Vec<Curve> {
     }
     // Handbrake: pulled up and let go (the ratchet holds), then the button (it falls).
     {
-        let p = HandbrakeParams::default();
+        let p = config.handbrake.clone();
         let (mut world, car) = world();
         let mut handbrake = Handbrake::insert(&mut world, car, p.clone());
         let full = p.preload_nm + p.rate_nm_per_rad * p.travel_rad + 5.0;

@@ -3,8 +3,12 @@
 //! rate, the physics at 1 kHz; grasps are ball joints between each hand's grasping point and
 //! the rim (impulse joints: two hands on one wheel close a kinematic loop), each breaking when
 //! the force through it stays above the grip strength for a set time.
+//!
+//! [`WheelSim`] is the whole seated world: the robot, every mechanism of the cockpit file, the
+//! hands on the rim and the feet resting off the accelerator and the clutch, ready to press a
+//! pedal by contact ([`WheelSim::command_pedal`], [`WheelSim::control_feet`]).
 
-use crate::cockpit::{CockpitConfig, Wheel};
+use crate::cockpit::{CockpitConfig, GearLever, Handbrake, Pedal, PedalKind, Stalk, Wheel};
 use crate::disturbance::Disturbance;
 use crate::robot::{
     solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, TORSO_JOINTS,
@@ -136,6 +140,9 @@ fn rim_point(config: &CockpitConfig, phi: f64) -> NaVector<f64> {
 
 const GRASP_OFFSET: [f64; 3] = [0.13, 0.02, 0.0];
 
+/// Weight of the sole's orientation error in its IK, m/rad (a foot presses flat on its pad).
+const FOOT_ORIENTATION_WEIGHT: f64 = 0.3;
+
 /// The seated robot with both hands on the wheel, ready to step: the world of `chauffeur sim`
 /// and of the `step` benchmark.
 pub struct WheelSim {
@@ -148,7 +155,80 @@ pub struct WheelSim {
     hands: Vec<Hand>,
     posture: HashMap<String, f64>,
     pelvis_iso: Isometry3<f64>,
+    /// The accelerator, brake and clutch, in that order.
+    pedals: Vec<Pedal>,
+    /// The gear lever.
+    pub lever: GearLever,
+    /// The turn-signal stalk.
+    pub stalk: Stalk,
+    /// The handbrake.
+    pub handbrake: Handbrake,
+    feet: Vec<Foot>,
+    kinematics: Kinematics,
 }
+
+/// A foot on the pedals: its leg chain, the pedal it is at and how far it presses it.
+struct Foot {
+    side: &'static str,
+    chain: Chain,
+    q: Vec<f64>,
+    /// Index into the pedals.
+    pedal: usize,
+    /// Commanded travel, a fraction of the pedal's full travel (0: resting just off the pad).
+    travel: f64,
+    /// The bodies of the leg, woken when its target moves (an idle leg falls asleep).
+    links: Vec<RigidBodyHandle>,
+}
+
+/// How far a resting foot stays off its pad, m: beyond Rapier's 2 cm contact prediction
+/// distance, so that a resting foot makes no contact pair (and an idle leg can fall asleep).
+const FOOT_REST_GAP_M: f64 = 0.025;
+/// The point of the sole that presses (the ball of the foot), in the sole frame, m.
+const FOOT_BALL: [f64; 3] = [0.06, -0.01, 0.002];
+
+/// Which foot works a pedal: the right one the accelerator and the brake, the left the clutch.
+fn foot_for(kind: PedalKind) -> &'static str {
+    match kind {
+        PedalKind::Accelerator | PedalKind::Brake => "right",
+        PedalKind::Clutch => "left",
+    }
+}
+
+fn to_na(v: Vector) -> NaVector<f64> {
+    NaVector::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+/// Where the sole goes, in the car frame, to be flat on `pedal`'s pad turned to `phi` (rad
+/// from rest) with the ball of the foot at the pad face's centre, `offset` off the face along
+/// its normal (negative: into it, which is what makes the foot push).
+fn sole_target(pedal: &Pedal, phi: f64, offset: f64) -> Isometry3<f64> {
+    let (centre, normal) = pedal.rest_pad_face();
+    let (centre, z) = (to_na(centre), to_na(normal));
+    let y = NaVector::y();
+    let x = y.cross(&z);
+    let rotation = UnitQuaternion::from_rotation_matrix(&rapier3d::na::Rotation3::from_matrix(
+        &rapier3d::na::Matrix3::from_columns(&[x, y, z]),
+    ));
+    let ball = rotation * NaVector::from(FOOT_BALL);
+    let rest = Isometry3::from_parts(Translation3::from(centre + z * offset - ball), rotation);
+    let pivot = NaVector::from(pedal.params().pivot_m);
+    let turn = Isometry3::from_parts(
+        Translation3::from(pivot),
+        UnitQuaternion::from_axis_angle(&-NaVector::y_axis(), phi),
+    ) * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity());
+    turn * rest
+}
+
+/// How far ahead of the pad's present angle a pressing foot is sent, rad (6.6 mm at a
+/// 0.22 m arm): the foot turns with the pad instead of sweeping ahead of it, so it stays flat
+/// on the pad and does not slide off its edge.
+const PRESS_LEAD_RAD: f64 = 0.03;
+/// How far a foot's target moves per control period, m (0.5 m/s at 100 Hz): a straight path,
+/// where joint-by-joint velocity limits alone would bow it into a neighbouring pad.
+const FOOT_STEP_M: f64 = 0.005;
+/// How far into the pad a foot holding a pedal is sent, m: the motors' stiffness turns it into
+/// the force that holds the pedal against its spring.
+const PRESS_DEPTH_M: f64 = 0.002;
 
 impl WheelSim {
     /// Seats the robot, solves both hands onto the rim at 9 and 3 o'clock, places the arms there
@@ -169,6 +249,13 @@ impl WheelSim {
         world.integration_parameters.dt = dt as Real;
         let car = world.insert_body(RigidBodyBuilder::fixed());
         let wheel = Wheel::insert(&mut world, car, cockpit.wheel.clone());
+        let pedals: Vec<Pedal> = [&cockpit.accelerator, &cockpit.brake, &cockpit.clutch]
+            .into_iter()
+            .map(|params| Pedal::insert(&mut world, car, params.clone()))
+            .collect();
+        let lever = GearLever::insert(&mut world, car, cockpit.gear_lever.clone());
+        let stalk = Stalk::insert(&mut world, car, cockpit.stalk.clone());
+        let handbrake = Handbrake::insert(&mut world, car, cockpit.handbrake.clone());
         let [px, py, pz] = cockpit.seat.pelvis_m;
         let pelvis = Pose::from_parts(
             Vector::new(px as Real, py as Real, pz as Real),
@@ -230,6 +317,45 @@ impl WheelSim {
                 palm,
             });
         }
+        // Feet: the right one resting just off the accelerator, the left off the clutch.
+        let foot_ik = IkConfig {
+            orientation_weight: FOOT_ORIENTATION_WEIGHT,
+            ..IkConfig::default()
+        };
+        let mut feet = Vec::new();
+        for (side, pedal) in [("right", 0usize), ("left", 2usize)] {
+            let chain = kinematics
+                .chain(&format!("leg_{side}_1_joint"), &format!("{side}_sole_link"))
+                .map_err(error)?;
+            let target_car = sole_target(&pedals[pedal], 0.0, FOOT_REST_GAP_M);
+            let target = pelvis_iso.inverse() * target_car;
+            let warm: Vec<f64> = chain
+                .joint_names()
+                .iter()
+                .map(|n| posture.get(n).copied().unwrap_or(0.0))
+                .collect();
+            let solution =
+                solve(kinematics, &chain, &posture, &target, &warm, &foot_ik).map_err(|e| {
+                    error(format!(
+                        "the {side} foot cannot reach its pedal's pad at {:?}: {e}",
+                        target_car.translation.vector
+                    ))
+                })?;
+            for (name, q) in chain.joint_names().iter().zip(&solution.q) {
+                posture.insert(name.clone(), *q);
+            }
+            let links = (1..=6)
+                .filter_map(|i| body.link(&format!("leg_{side}_{i}_link")))
+                .collect();
+            feet.push(Foot {
+                side,
+                chain,
+                q: solution.q,
+                pedal,
+                travel: 0.0,
+                links,
+            });
+        }
         body.set_configuration(&mut world, &posture);
         body.set_targets(&mut world, &posture, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
         // Grab: a ball joint from each hand's grasping point to the rim point under it.
@@ -266,20 +392,155 @@ impl WheelSim {
             hands,
             posture,
             pelvis_iso,
+            pedals,
+            lever,
+            stalk,
+            handbrake,
+            feet,
+            kinematics: kinematics.clone(),
         })
     }
 
-    /// Applies the loads of the car body's motion at time `t` (see [`car_frame_loads`]); call
-    /// after the wheel's own torques and before the step.
-    pub fn disturb(&mut self, disturbance: &Disturbance, t: f64) {
-        car_frame_loads(&mut self.world, self.wheel.body(), disturbance, t);
+    /// One calm physics step (1 ms); see [`WheelSim::step`].
+    pub fn physics_step(&mut self) {
+        self.step(None, 0.0);
     }
 
-    /// One physics step (1 ms): the wheel's own torques, Rapier, the wheel's angle.
-    pub fn physics_step(&mut self) {
+    /// One physics step (1 ms) from time `t`: every body's user forces cleared, the
+    /// mechanisms' own torques (the wheel's friction and centring, the pedals' springs, the
+    /// lever's gates and detents, the stalk's detents, the handbrake's ratchet), the loads of
+    /// the car body's motion if there is a disturbance (see [`car_frame_loads`]), Rapier, and
+    /// the wheel's unwrapped angle.
+    pub fn step(&mut self, disturbance: Option<&Disturbance>, t: f64) {
+        for (_, body) in self.world.bodies.iter_mut() {
+            if body.user_force() != Vector::ZERO || body.user_torque() != Vector::ZERO {
+                body.reset_forces(false);
+                body.reset_torques(false);
+            }
+        }
         self.wheel.apply(&mut self.world, 0.0);
+        for pedal in &self.pedals {
+            pedal.apply(&mut self.world, 0.0);
+        }
+        self.lever.apply(&mut self.world, 0.0, 0.0);
+        self.stalk.apply(&mut self.world, 0.0);
+        self.handbrake.apply(&mut self.world, 0.0);
+        if let Some(disturbance) = disturbance {
+            car_frame_loads(&mut self.world, disturbance, t);
+        }
         self.world.step();
         self.wheel.update(&self.world);
+    }
+
+    /// A pedal of the cockpit.
+    pub fn pedal(&self, kind: PedalKind) -> &Pedal {
+        &self.pedals[kind as usize]
+    }
+
+    /// Sends the foot that works `kind` (see [`foot_for`]) to it and has it press to `travel`,
+    /// a fraction of full travel (0 rests the foot just off the pad). The foot moves at the
+    /// next [`WheelSim::control_feet`].
+    pub fn command_pedal(&mut self, kind: PedalKind, travel: f64) {
+        let side = foot_for(kind);
+        if let Some(foot) = self.feet.iter_mut().find(|f| f.side == side) {
+            foot.pedal = kind as usize;
+            foot.travel = travel.clamp(0.0, 1.0);
+        }
+    }
+
+    /// Moves each foot's joint targets toward its commanded pose on its pedal, by sole IK
+    /// (full pose), no faster than the joints' velocity limits over `period_s`; returns the
+    /// largest IK position residual, m. Call at the control rate.
+    pub fn control_feet(&mut self, period_s: f64) -> f64 {
+        let config = IkConfig {
+            orientation_weight: FOOT_ORIENTATION_WEIGHT,
+            ..IkConfig::default()
+        };
+        let mut worst: f64 = 0.0;
+        let mut targets = HashMap::new();
+        for foot in self.feet.iter_mut() {
+            let pedal = &self.pedals[foot.pedal];
+            let hover = sole_target(pedal, 0.0, FOOT_REST_GAP_M);
+            // Where the sole is sent now (the last targets' forward kinematics).
+            let mut q = self.posture.clone();
+            for (name, value) in foot.chain.joint_names().iter().zip(&foot.q) {
+                q.insert(name.clone(), *value);
+            }
+            let Some(sole) = self
+                .kinematics
+                .pose(&q, &format!("{}_sole_link", foot.side))
+                .map(|pose| self.pelvis_iso * pose)
+            else {
+                continue;
+            };
+            // A foot arriving from another pedal first hovers over this one's pad, then
+            // presses: over the pad means off the pad's present hover point only along its
+            // normal (the direction of pressing).
+            let now = pedal.angle_rad(&self.world);
+            let over = sole_target(pedal, now, FOOT_REST_GAP_M);
+            let normal = over.rotation * NaVector::z();
+            let off = sole.translation.vector - over.translation.vector;
+            let over_pad = (off - normal * off.dot(&normal)).norm() < 0.004;
+            let goal = if foot.travel > 0.0 && over_pad {
+                let goal = foot.travel * pedal.params().travel_rad;
+                sole_target(pedal, goal.min(now + PRESS_LEAD_RAD), -PRESS_DEPTH_M)
+            } else {
+                hover
+            };
+            // Straight toward the goal, at most FOOT_STEP_M per control period.
+            let step = goal.translation.vector - sole.translation.vector;
+            let fraction = (FOOT_STEP_M / step.norm().max(1e-12)).min(1.0);
+            let target_car = Isometry3::from_parts(
+                Translation3::from(sole.translation.vector + step * fraction),
+                sole.rotation.slerp(&goal.rotation, fraction),
+            );
+            let target = self.pelvis_iso.inverse() * target_car;
+            let solution = match solve(
+                &self.kinematics,
+                &foot.chain,
+                &self.posture,
+                &target,
+                &foot.q,
+                &config,
+            ) {
+                Ok(solution) => solution,
+                Err(unreachable) => unreachable.best,
+            };
+            worst = worst.max(solution.residual_m);
+            let mut moved = false;
+            for (i, name) in foot.chain.joint_names().iter().enumerate() {
+                let limit = self.body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period_s;
+                let next = foot.q[i] + (solution.q[i] - foot.q[i]).clamp(-limit, limit);
+                moved |= (next - foot.q[i]).abs() > 1e-9;
+                foot.q[i] = next;
+                targets.insert(name.clone(), next);
+            }
+            if moved {
+                for &link in &foot.links {
+                    self.world.bodies[link].wake_up(true);
+                }
+            }
+        }
+        self.body.set_targets(
+            &mut self.world,
+            &targets,
+            DEFAULT_STIFFNESS,
+            DEFAULT_DAMPING,
+        );
+        worst
+    }
+
+    /// The normal force between the robot and a pedal's pad over the last step, N.
+    pub fn pedal_contact_force(&self, kind: PedalKind) -> f64 {
+        let pad = self.pedals[kind as usize].body();
+        let dt = self.world.integration_parameters.dt as f64;
+        let mut impulse = Vector::ZERO;
+        for &collider in self.world.bodies[pad].colliders() {
+            for pair in self.world.narrow_phase.contact_pairs_with(collider) {
+                impulse += pair.total_impulse();
+            }
+        }
+        impulse.length() as f64 / dt
     }
 }
 
@@ -344,18 +605,13 @@ impl CarMotion {
 /// 70 % more per step), and the figures measured in the car, where the driver sits, come out
 /// directly. The torques quadratic in ω are left out (ω stays below about 0.1 rad/s on a road).
 ///
-/// User forces and torques of every dynamic body are replaced, except the torque of
-/// `keep_torque` (the wheel, whose own torques are applied first).
-pub fn car_frame_loads(
-    world: &mut PhysicsWorld,
-    keep_torque: RigidBodyHandle,
-    disturbance: &Disturbance,
-    t: f64,
-) {
+/// The loads are added to every dynamic body's user force and torque (clear those first at
+/// each step, as [`WheelSim::step`] does); the world's gravity is replaced.
+pub fn car_frame_loads(world: &mut PhysicsWorld, disturbance: &Disturbance, t: f64) {
     let motion = CarMotion::at(disturbance, t);
     world.gravity = motion.apparent_gravity;
     let (omega, alpha) = (motion.omega, motion.alpha);
-    for (handle, body) in world.bodies.iter_mut() {
+    for (_, body) in world.bodies.iter_mut() {
         if !body.is_dynamic() {
             continue;
         }
@@ -366,10 +622,6 @@ pub fn car_frame_loads(
         let props = body.mass_properties().local_mprops;
         let frame = *body.rotation() * props.principal_inertia_local_frame;
         let euler = -(frame * (props.principal_inertia() * (frame.inverse() * alpha)));
-        body.reset_forces(false);
-        if handle != keep_torque {
-            body.reset_torques(false);
-        }
         body.add_force(force, false);
         body.add_torque(euler, false);
     }
@@ -385,14 +637,6 @@ pub fn run_wheel_sim(
 ) -> Result<SimSummary, SimError> {
     let dt = 0.001;
     let mut sim = WheelSim::new(cockpit, robot, kinematics, config)?;
-    let WheelSim {
-        world,
-        wheel,
-        body,
-        hands,
-        posture,
-        pelvis_iso,
-    } = &mut sim;
     let ik = IkConfig::default();
 
     let steps = (config.seconds / dt).round() as usize;
@@ -410,57 +654,54 @@ pub fn run_wheel_sim(
             let lead = t + 0.5 * control_every as f64 * dt;
             let theta = amplitude * (omega * lead).sin();
             let mut targets = HashMap::new();
-            for hand in hands.iter_mut() {
+            for hand in sim.hands.iter_mut() {
                 let target_car = rim_point(cockpit, hand.rim_angle + theta);
-                let target = pelvis_iso.inverse()
+                let target = sim.pelvis_iso.inverse()
                     * Isometry3::from_parts(
                         Translation3::from(target_car),
                         UnitQuaternion::identity(),
                     );
-                let solution = match solve(kinematics, &hand.chain, posture, &target, &hand.q, &ik)
-                {
-                    Ok(solution) => solution,
-                    Err(unreachable) => unreachable.best,
-                };
+                let solution =
+                    match solve(kinematics, &hand.chain, &sim.posture, &target, &hand.q, &ik) {
+                        Ok(solution) => solution,
+                        Err(unreachable) => unreachable.best,
+                    };
                 max_residual = max_residual.max(solution.residual_m);
                 // Respect the joints' velocity limits: a target moves at most that far per period.
                 let period = control_every as f64 * dt;
                 for (i, name) in hand.chain.joint_names().iter().enumerate() {
-                    let limit = body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period;
+                    let limit = sim.body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period;
                     let next = hand.q[i] + (solution.q[i] - hand.q[i]).clamp(-limit, limit);
                     hand.q[i] = next;
                     targets.insert(name.clone(), next);
                 }
             }
-            body.set_targets(world, &targets, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
+            sim.body
+                .set_targets(&mut sim.world, &targets, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
+            max_residual = max_residual.max(sim.control_feet(control_every as f64 * dt));
             if step % 1000 == 0 {
                 progress(t);
             }
         }
-        wheel.apply(world, 0.0);
-        if let Some(disturbance) = &config.disturbance {
-            car_frame_loads(world, wheel.body(), disturbance, t);
-        }
-        world.step();
-        wheel.update(world);
+        sim.step(config.disturbance.as_ref(), t);
         // Grasp forces and slips.
         let mut forces = Vec::new();
-        for hand in hands.iter_mut() {
+        for hand in sim.hands.iter_mut() {
             let Some(handle) = hand.grasp else {
                 continue;
             };
-            let Some(joint) = world.impulse_joints.get(handle) else {
+            let Some(joint) = sim.world.impulse_joints.get(handle) else {
                 continue;
             };
             let impulse = joint.impulses;
             let local = Vector::new(impulse[0], impulse[1], impulse[2]);
-            let force = *world.bodies[wheel.body()].rotation() * local / dt as Real;
+            let force = *sim.world.bodies[sim.wheel.body()].rotation() * local / dt as Real;
             let magnitude = force.length() as f64;
             forces.push((hand.rim_angle, force));
             if magnitude > config.grip_strength_n {
                 let since = *hand.over_since.get_or_insert(t);
                 if t - since >= config.slip_time_s {
-                    world.remove_impulse_joint(handle);
+                    sim.world.remove_impulse_joint(handle);
                     hand.grasp = None;
                     slips.push(Slip {
                         time_s: t,
@@ -473,15 +714,15 @@ pub fn run_wheel_sim(
             }
         }
         if let [(a1, f1), (a2, f2)] = forces.as_slice() {
-            let p1 = rim_point(cockpit, a1 + wheel.angle_rad());
-            let p2 = rim_point(cockpit, a2 + wheel.angle_rad());
+            let p1 = rim_point(cockpit, a1 + sim.wheel.angle_rad());
+            let p2 = rim_point(cockpit, a2 + sim.wheel.angle_rad());
             let u = (p2 - p1).normalize();
             let u = Vector::new(u.x as Real, u.y as Real, u.z as Real);
             let squeeze = 0.5 * ((*f1 - *f2).dot(u) as f64).abs();
             max_squeeze = max_squeeze.max(squeeze);
         }
         // Stability: a NaN or an exploding velocity stops the run, saying when and where.
-        let wheel_body = &world.bodies[wheel.body()];
+        let wheel_body = &sim.world.bodies[sim.wheel.body()];
         if !wheel_body.translation().is_finite() || wheel_body.angvel().length() > 100.0 {
             return Err(error(format!(
                 "unstable at t = {t:.3} s: the wheel's state is {:?} / {:?}",
@@ -490,13 +731,13 @@ pub fn run_wheel_sim(
             )));
         }
         let commanded = amplitude * (omega * (t + dt)).sin();
-        let e = (commanded - wheel.angle_rad()).to_degrees();
+        let e = (commanded - sim.wheel.angle_rad()).to_degrees();
         sum_sq += e * e;
         max_error = max_error.max(e.abs());
     }
     let wall_s = started.elapsed().as_secs_f64();
     let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    for (_, rb) in world.bodies.iter() {
+    for (_, rb) in sim.world.bodies.iter() {
         for v in [
             rb.translation().to_array(),
             rb.linvel().to_array(),

@@ -42,11 +42,12 @@ duration_s = 0.35
     let mut car_frame = PhysicsWorld::new();
     car_frame.integration_parameters.dt = 0.001;
     let carried = ball(&mut car_frame, start);
-    let anchor = car_frame.insert_body(RigidBodyBuilder::fixed());
     let mut worst: f32 = 0.0;
     for step in 0..400 {
         let t = step as f64 * 0.001;
-        car_frame_loads(&mut car_frame, anchor, &disturbance, t);
+        car_frame.bodies[carried].reset_forces(false);
+        car_frame.bodies[carried].reset_torques(false);
+        car_frame_loads(&mut car_frame, &disturbance, t);
         car_frame.step();
         world_frame.step();
         let car = disturbance.at(t + 0.001);
@@ -67,9 +68,9 @@ fn a_steady_acceleration_is_an_inertial_load() {
     let text = "duration_s = 1.0\n[[acceleration]]\naxis = \"longitudinal\"\npoints = [[0.0, 3.0], [1.0, 3.0]]\n";
     let disturbance = parse_disturbance("accel.toml", text, 1, 0.001).expect("disturbance");
     let mut world = PhysicsWorld::new();
-    let body = ball(&mut world, Vector::ZERO);
-    let anchor = world.insert_body(RigidBodyBuilder::fixed());
-    car_frame_loads(&mut world, anchor, &disturbance, 0.5);
+    let body = ball(&mut world, Vector::new(0.5, 0.0, 0.0));
+    car_frame_loads(&mut world, &disturbance, 0.5);
     assert_eq!(world.gravity, Vector::new(-3.0, 0.0, -9.81));
-    let _ = body;
+    // No rotation: no load beyond the apparent gravity.
+    assert_eq!(world.bodies[body].user_force(), Vector::ZERO);
 }

@@ -1,14 +1,27 @@
 //! The cockpit file: the bundled one loads with the wheel's default numbers; bad files are
 //! refused with `file:line:col`, the field and what was expected.
 
-use chauffeur_physics::cockpit::{load_cockpit, parse_cockpit, WheelParams};
+use chauffeur_physics::cockpit::{
+    load_cockpit, parse_cockpit, HandbrakeParams, LeverParams, PedalKind, PedalParams, StalkParams,
+    WheelParams,
+};
 use std::path::Path;
 
 #[test]
 fn the_compact_car_loads() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/cockpit/compact_car.toml");
     let config = load_cockpit(&path).unwrap_or_else(|e| panic!("{e}"));
+    // The file holds every mechanism's design; the code's defaults are the same numbers.
     assert_eq!(config.wheel, WheelParams::default());
+    assert_eq!(
+        config.accelerator,
+        PedalParams::default_for(PedalKind::Accelerator)
+    );
+    assert_eq!(config.brake, PedalParams::default_for(PedalKind::Brake));
+    assert_eq!(config.clutch, PedalParams::default_for(PedalKind::Clutch));
+    assert_eq!(config.gear_lever, LeverParams::default());
+    assert_eq!(config.stalk, StalkParams::default());
+    assert_eq!(config.handbrake, HandbrakeParams::default());
     assert_eq!(config.seat.pelvis_m, [0.0, 0.0, 0.0]);
     let urdf = config.robot_urdf.expect("the cockpit names its robot");
     assert!(
@@ -27,8 +40,13 @@ fn bad_files_name_the_position_and_the_field() {
     .unwrap();
     let cases = [
         (good.replace("mass_kg = 1.5", "mass_kg = -1.5"), "car.toml:15:11: error: `wheel.mass_kg` is -1.5, expected a positive number"),
-        (good.replace("mass_kg = 1.5", "mass_kg = \"heavy\""), "car.toml:15:11: error: invalid type: string \"heavy\", expected f64"),
-        (good.replace("mass_kg = 1.5", "mass_kg = 1.5\nmas_kg = 2.0"), "car.toml:16:1: error: unknown field `mas_kg`"),
+        (good.replace("mass_kg = 1.5", "mass_kg = \"heavy\""), "car.toml:15:11: error: `wheel.mass_kg` is a string, expected a number"),
+        (good.replace("mass_kg = 1.5", "mass_kg = 1.5\nmas_kg = 2.0"), "car.toml:16:10: error: unknown field `wheel.mas_kg`, expected one of"),
+        (good.replace("bite_fraction = 0.55", "bite_fraction = 1.5"), "car.toml:62:17: error: `pedals.clutch.bite_fraction` is 1.5, expected a fraction between 0 and 1"),
+        (good.replace("progressive_nm_per_rad3 = 300.0", ""), "car.toml:42:1: error: [pedals.brake] has no `progressive_nm_per_rad3`; it is required"),
+        (good.replace("pivot_m = [0.35, -0.25, -0.15]", "pivot_m = [0.35, -0.25]"), "car.toml:68:11: error: `gear_lever.pivot_m` must be a point [x, y, z] of three finite numbers, m"),
+        (good.replace("tooth_rad = 0.05", "tooth_rad = 0.9"), "car.toml:88:13: error: `handbrake.tooth_rad` is 0.9, expected less than `handbrake.travel_rad` (0.7)"),
+        (good.replace("[stalk]", "[stalks]"), "car.toml:"),
         (good.replace("rim_tube_radius_m = 0.015", "rim_tube_radius_m = 0.3"), "car.toml:14:21: error: `wheel.rim_tube_radius_m` is 0.3, expected less than `wheel.rim_radius_m` (0.185)"),
     ];
     for (text, expected) in cases {

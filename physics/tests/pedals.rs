@@ -22,7 +22,7 @@ fn settle(world: &mut PhysicsWorld, pedal: &Pedal, torque: f64, steps: usize) {
 
 /// The angle where `torque` balances the spring and the arm's weight.
 fn equilibrium(params: &PedalParams, torque: f64) -> f64 {
-    let gravity = |phi: f64| params.mass_kg * 9.81 * params.arm_length_m * phi.sin();
+    let gravity = |phi: f64| -params.weight_torque(phi);
     let (mut lo, mut hi) = (0.0, params.travel_rad);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
@@ -50,8 +50,7 @@ fn the_preload_holds_the_pedal_until_it_is_exceeded() {
             if phi > 0.002 {
                 // What held it until now: the applied torque less what the first 2 mrad of
                 // travel added (spring rate and the arm's weight).
-                let added = params.spring_torque(phi) - preload
-                    + params.mass_kg * 9.81 * params.arm_length_m * phi.sin();
+                let added = params.spring_torque(phi) - preload - params.weight_torque(phi);
                 breakaway = Some(applied - added);
                 break;
             }
@@ -74,8 +73,7 @@ fn travel_follows_the_force_curve() {
         let params = PedalParams::default_for(kind);
         for fraction in fractions {
             let phi = fraction * params.travel_rad;
-            let torque =
-                params.spring_torque(phi) + params.mass_kg * 9.81 * params.arm_length_m * phi.sin();
+            let torque = params.spring_torque(phi) - params.weight_torque(phi);
             let (mut world, pedal) = world(params.clone());
             settle(&mut world, &pedal, torque, 4000);
             let expected = equilibrium(&params, torque);
@@ -130,8 +128,7 @@ fn the_clutch_bites_at_its_bite_point() {
     settle(&mut world, &pedal, 0.0, 200);
     assert!((pedal.engagement(&world) - 1.0).abs() < 1e-9);
     let phi = bite * params.travel_rad;
-    let torque =
-        params.spring_torque(phi) + params.mass_kg * 9.81 * params.arm_length_m * phi.sin();
+    let torque = params.spring_torque(phi) - params.weight_torque(phi);
     settle(&mut world, &pedal, torque, 4000);
     assert!(
         (pedal.travel(&world) - bite).abs() < 0.03,

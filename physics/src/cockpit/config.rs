@@ -3,8 +3,12 @@
 //! Errors name the file, the line and column, the field and what was expected; nothing is
 //! half-loaded.
 
+use super::detent::{HandbrakeParams, StalkParams};
+use super::lever::LeverParams;
+use super::pedal::{PedalKind, PedalParams};
 use super::wheel::WheelParams;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use toml::Spanned;
 
 /// Where the robot sits.
@@ -26,6 +30,18 @@ pub struct CockpitConfig {
     pub seat: SeatParams,
     /// The steering wheel.
     pub wheel: WheelParams,
+    /// The accelerator pedal.
+    pub accelerator: PedalParams,
+    /// The brake pedal.
+    pub brake: PedalParams,
+    /// The clutch pedal.
+    pub clutch: PedalParams,
+    /// The gear lever.
+    pub gear_lever: LeverParams,
+    /// The turn-signal stalk.
+    pub stalk: StalkParams,
+    /// The handbrake.
+    pub handbrake: HandbrakeParams,
 }
 
 /// A cockpit file that cannot be used: `file:line:col: error: message`.
@@ -43,38 +59,28 @@ impl std::fmt::Display for ConfigError {
 
 impl std::error::Error for ConfigError {}
 
+/// A section's fields with their places in the file, read one by one so that each error can
+/// name the field and point at its value.
+type Fields = BTreeMap<String, Spanned<toml::Value>>;
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFile {
     robot: Option<String>,
-    seat: RawSeat,
-    wheel: RawWheel,
+    seat: Spanned<Fields>,
+    wheel: Spanned<Fields>,
+    pedals: RawPedals,
+    gear_lever: Spanned<Fields>,
+    stalk: Spanned<Fields>,
+    handbrake: Spanned<Fields>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawSeat {
-    pelvis_m: [f64; 3],
-    yaw_deg: Spanned<f64>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawWheel {
-    rim_radius_m: Spanned<f64>,
-    rim_tube_radius_m: Spanned<f64>,
-    mass_kg: Spanned<f64>,
-    centre_m: [f64; 3],
-    column_tilt_deg: Spanned<f64>,
-    coulomb_friction_nm: Spanned<f64>,
-    viscous_friction_nms: Spanned<f64>,
-    centring_nm_per_rad: Spanned<f64>,
-    centring_per_speed: Spanned<f64>,
-    centring_max_nm: Spanned<f64>,
-    road_speed_mps: Spanned<f64>,
-    lock_turns: Spanned<f64>,
-    lock_stiffness_nm_per_rad: Spanned<f64>,
-    steering_ratio: Spanned<f64>,
+struct RawPedals {
+    accelerator: Spanned<Fields>,
+    brake: Spanned<Fields>,
+    clutch: Spanned<Fields>,
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
@@ -85,8 +91,139 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// What a number must be.
+#[derive(Clone, Copy)]
+enum Rule {
+    Finite,
+    AtLeastZero,
+    Positive,
+    Fraction,
+}
+
+/// Reads one section's fields, each at most once, then refuses the ones nobody asked for.
+struct Section<'a> {
+    name: &'a str,
+    fields: &'a Spanned<Fields>,
+    error_at: &'a dyn Fn(usize, String) -> ConfigError,
+    used: std::cell::RefCell<Vec<&'a str>>,
+}
+
+impl<'a> Section<'a> {
+    fn value(&self, field: &'a str) -> Result<&'a Spanned<toml::Value>, ConfigError> {
+        self.used.borrow_mut().push(field);
+        self.fields.get_ref().get(field).ok_or_else(|| {
+            (self.error_at)(
+                self.fields.span().start,
+                format!("[{}] has no `{field}`; it is required", self.name),
+            )
+        })
+    }
+
+    fn number(&self, field: &'a str, rule: Rule) -> Result<f64, ConfigError> {
+        let value = self.value(field)?;
+        let at = value.span().start;
+        let v = match value.get_ref() {
+            toml::Value::Float(v) => *v,
+            toml::Value::Integer(v) => *v as f64,
+            other => {
+                return Err((self.error_at)(
+                    at,
+                    format!(
+                        "`{}.{field}` is a {}, expected a number",
+                        self.name,
+                        other.type_str()
+                    ),
+                ))
+            }
+        };
+        let (ok, expected) = match rule {
+            Rule::Finite => (v.is_finite(), "a finite number"),
+            Rule::AtLeastZero => (v.is_finite() && v >= 0.0, "a number, at least 0"),
+            Rule::Positive => (v.is_finite() && v > 0.0, "a positive number"),
+            Rule::Fraction => (v > 0.0 && v < 1.0, "a fraction between 0 and 1"),
+        };
+        if !ok {
+            return Err((self.error_at)(
+                at,
+                format!("`{}.{field}` is {v}, expected {expected}", self.name),
+            ));
+        }
+        Ok(v)
+    }
+
+    fn point(&self, field: &'a str) -> Result<[f64; 3], ConfigError> {
+        let value = self.value(field)?;
+        let coordinates: Option<Vec<f64>> = value.get_ref().as_array().map(|items| {
+            items
+                .iter()
+                .filter_map(|item| match item {
+                    toml::Value::Float(v) if v.is_finite() => Some(*v),
+                    toml::Value::Integer(v) => Some(*v as f64),
+                    _ => None,
+                })
+                .collect()
+        });
+        match (coordinates, value.get_ref().as_array().map(Vec::len)) {
+            (Some(c), Some(3)) if c.len() == 3 => Ok([c[0], c[1], c[2]]),
+            _ => Err((self.error_at)(
+                value.span().start,
+                format!(
+                    "`{}.{field}` must be a point [x, y, z] of three finite numbers, m",
+                    self.name
+                ),
+            )),
+        }
+    }
+
+    fn finish(self) -> Result<(), ConfigError> {
+        let used = self.used.borrow();
+        for (key, value) in self.fields.get_ref() {
+            if !used.contains(&key.as_str()) {
+                let mut known: Vec<&str> = used.clone();
+                known.sort_unstable();
+                return Err((self.error_at)(
+                    value.span().start,
+                    format!(
+                        "unknown field `{}.{key}`, expected one of {}",
+                        self.name,
+                        known.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn pedal(section: &Section<'_>, kind: PedalKind) -> Result<PedalParams, ConfigError> {
+    use Rule::*;
+    let params = PedalParams {
+        kind,
+        pivot_m: section.point("pivot_m")?,
+        arm_length_m: section.number("arm_length_m", Positive)?,
+        arm_angle_rad: section.number("arm_angle_rad", Finite)?,
+        travel_rad: section.number("travel_rad", Positive)?,
+        preload_nm: section.number("preload_nm", AtLeastZero)?,
+        rate_nm_per_rad: section.number("rate_nm_per_rad", AtLeastZero)?,
+        progressive_nm_per_rad3: if kind == PedalKind::Brake {
+            section.number("progressive_nm_per_rad3", AtLeastZero)?
+        } else {
+            0.0
+        },
+        bite_fraction: if kind == PedalKind::Clutch {
+            section.number("bite_fraction", Fraction)?
+        } else {
+            0.0
+        },
+        mass_kg: section.number("mass_kg", Positive)?,
+        damping_nms: section.number("damping_nms", AtLeastZero)?,
+    };
+    Ok(params)
+}
+
 /// Parses and checks a cockpit file's text; `path` is only used in messages.
 pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigError> {
+    use Rule::*;
     let error_at = |offset: usize, message: String| {
         let (line, col) = line_col(text, offset);
         ConfigError {
@@ -97,66 +234,115 @@ pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigErro
         let offset = e.span().map_or(0, |s| s.start);
         error_at(offset, e.message().trim().replace('\n', " "))
     })?;
-    // Every physical quantity must be finite; most must be positive.
-    let check = |field: &str, value: &Spanned<f64>, positive: bool| -> Result<f64, ConfigError> {
-        let v = *value.get_ref();
-        if !v.is_finite() || (positive && v <= 0.0) || v < 0.0 {
-            let expected = if positive {
-                "a positive number"
-            } else {
-                "a number, at least 0"
-            };
-            return Err(error_at(
-                value.span().start,
-                format!("`{field}` is {v}, expected {expected}"),
-            ));
-        }
-        Ok(v)
+    let section = |name: &'static str, fields| Section {
+        name,
+        fields,
+        error_at: &error_at,
+        used: Default::default(),
     };
-    let w = &raw.wheel;
+
+    let s = section("seat", &raw.seat);
+    let seat = SeatParams {
+        pelvis_m: s.point("pelvis_m")?,
+        yaw_deg: s.number("yaw_deg", Finite)?,
+    };
+    s.finish()?;
+
+    let w = section("wheel", &raw.wheel);
     let wheel = WheelParams {
-        rim_radius_m: check("wheel.rim_radius_m", &w.rim_radius_m, true)?,
-        rim_tube_radius_m: check("wheel.rim_tube_radius_m", &w.rim_tube_radius_m, true)?,
-        mass_kg: check("wheel.mass_kg", &w.mass_kg, true)?,
-        centre_m: w.centre_m,
-        column_tilt_deg: check("wheel.column_tilt_deg", &w.column_tilt_deg, false)?,
-        coulomb_friction_nm: check("wheel.coulomb_friction_nm", &w.coulomb_friction_nm, false)?,
-        viscous_friction_nms: check("wheel.viscous_friction_nms", &w.viscous_friction_nms, false)?,
-        centring_nm_per_rad: check("wheel.centring_nm_per_rad", &w.centring_nm_per_rad, false)?,
-        centring_per_speed: check("wheel.centring_per_speed", &w.centring_per_speed, false)?,
-        centring_max_nm: check("wheel.centring_max_nm", &w.centring_max_nm, false)?,
-        road_speed_mps: check("wheel.road_speed_mps", &w.road_speed_mps, false)?,
-        lock_turns: check("wheel.lock_turns", &w.lock_turns, true)?,
-        lock_stiffness_nm_per_rad: check(
-            "wheel.lock_stiffness_nm_per_rad",
-            &w.lock_stiffness_nm_per_rad,
-            true,
-        )?,
-        steering_ratio: check("wheel.steering_ratio", &w.steering_ratio, true)?,
+        rim_radius_m: w.number("rim_radius_m", Positive)?,
+        rim_tube_radius_m: w.number("rim_tube_radius_m", Positive)?,
+        mass_kg: w.number("mass_kg", Positive)?,
+        centre_m: w.point("centre_m")?,
+        column_tilt_deg: w.number("column_tilt_deg", AtLeastZero)?,
+        coulomb_friction_nm: w.number("coulomb_friction_nm", AtLeastZero)?,
+        viscous_friction_nms: w.number("viscous_friction_nms", AtLeastZero)?,
+        centring_nm_per_rad: w.number("centring_nm_per_rad", AtLeastZero)?,
+        centring_per_speed: w.number("centring_per_speed", AtLeastZero)?,
+        centring_max_nm: w.number("centring_max_nm", AtLeastZero)?,
+        road_speed_mps: w.number("road_speed_mps", AtLeastZero)?,
+        lock_turns: w.number("lock_turns", Positive)?,
+        lock_stiffness_nm_per_rad: w.number("lock_stiffness_nm_per_rad", Positive)?,
+        steering_ratio: w.number("steering_ratio", Positive)?,
     };
     if wheel.rim_tube_radius_m >= wheel.rim_radius_m {
+        let at = w.value("rim_tube_radius_m")?.span().start;
         return Err(error_at(
-            w.rim_tube_radius_m.span().start,
+            at,
             format!(
                 "`wheel.rim_tube_radius_m` is {}, expected less than `wheel.rim_radius_m` ({})",
                 wheel.rim_tube_radius_m, wheel.rim_radius_m
             ),
         ));
     }
-    let yaw = *raw.seat.yaw_deg.get_ref();
-    if !yaw.is_finite() {
+    w.finish()?;
+
+    let read_pedal = |name, fields, kind| {
+        let p = section(name, fields);
+        let params = pedal(&p, kind)?;
+        p.finish()?;
+        Ok::<_, ConfigError>(params)
+    };
+    let accelerator = read_pedal(
+        "pedals.accelerator",
+        &raw.pedals.accelerator,
+        PedalKind::Accelerator,
+    )?;
+    let brake = read_pedal("pedals.brake", &raw.pedals.brake, PedalKind::Brake)?;
+    let clutch = read_pedal("pedals.clutch", &raw.pedals.clutch, PedalKind::Clutch)?;
+
+    let l = section("gear_lever", &raw.gear_lever);
+    let gear_lever = LeverParams {
+        pivot_m: l.point("pivot_m")?,
+        length_m: l.number("length_m", Positive)?,
+        gate_angle_rad: l.number("gate_angle_rad", Positive)?,
+        shift_angle_rad: l.number("shift_angle_rad", Positive)?,
+        detent_breakaway_nm: l.number("detent_breakaway_nm", AtLeastZero)?,
+        centring_nm_per_rad: l.number("centring_nm_per_rad", AtLeastZero)?,
+        reverse_lockout_nm: l.number("reverse_lockout_nm", AtLeastZero)?,
+        wall_nm_per_rad: l.number("wall_nm_per_rad", Positive)?,
+    };
+    l.finish()?;
+
+    let st = section("stalk", &raw.stalk);
+    let stalk = StalkParams {
+        pivot_m: st.point("pivot_m")?,
+        detent_angle_rad: st.number("detent_angle_rad", Positive)?,
+        breakaway_nm: st.number("breakaway_nm", AtLeastZero)?,
+        damping_nms: st.number("damping_nms", AtLeastZero)?,
+    };
+    st.finish()?;
+
+    let h = section("handbrake", &raw.handbrake);
+    let handbrake = HandbrakeParams {
+        pivot_m: h.point("pivot_m")?,
+        travel_rad: h.number("travel_rad", Positive)?,
+        tooth_rad: h.number("tooth_rad", Positive)?,
+        preload_nm: h.number("preload_nm", AtLeastZero)?,
+        rate_nm_per_rad: h.number("rate_nm_per_rad", AtLeastZero)?,
+    };
+    if handbrake.tooth_rad >= handbrake.travel_rad {
+        let at = h.value("tooth_rad")?.span().start;
         return Err(error_at(
-            raw.seat.yaw_deg.span().start,
-            "`seat.yaw_deg` must be a finite number".into(),
+            at,
+            format!(
+                "`handbrake.tooth_rad` is {}, expected less than `handbrake.travel_rad` ({})",
+                handbrake.tooth_rad, handbrake.travel_rad
+            ),
         ));
     }
+    h.finish()?;
+
     Ok(CockpitConfig {
         robot_urdf: raw.robot.map(std::path::PathBuf::from),
-        seat: SeatParams {
-            pelvis_m: raw.seat.pelvis_m,
-            yaw_deg: yaw,
-        },
+        seat,
         wheel,
+        accelerator,
+        brake,
+        clutch,
+        gear_lever,
+        stalk,
+        handbrake,
     })
 }
 

@@ -16,8 +16,8 @@ pub use wheel::{Wheel, WheelParams};
 
 use rapier3d::prelude::*;
 
-/// The car body (fixed for now; the moving base of disturbances later), the mechanisms, and
-/// the Rapier world they live in, stepped at `dt`.
+/// The car body and the steering wheel alone in a Rapier world at 1 kHz: the wheel's own
+/// tests and characteristic (the whole cockpit with the robot is [`crate::sim::WheelSim`]).
 pub struct CockpitWorld {
     /// Rapier's sets and pipeline.
     pub world: PhysicsWorld,

@@ -1,6 +1,6 @@
 //! Pedals: accelerator, brake and clutch. Each is an arm hinged at a pivot under the dashboard
-//! (a revolute impulse joint about the car's lateral axis) with a pad the foot presses by
-//! contact, a return spring with a preload (it rests against its stop until the foot's torque
+//! (a revolute impulse joint about the car's lateral axis), slanting down and back toward the
+//! driver, with a pad at its end square to the arm that the foot presses forward by contact, a return spring with a preload (it rests against its stop until the foot's torque
 //! exceeds the preload) and a rate, travel limits, and per kind a progressive force curve
 //! (brake) or a bite point (clutch).
 
@@ -24,8 +24,12 @@ pub struct PedalParams {
     pub kind: PedalKind,
     /// The pivot in the car frame, m.
     pub pivot_m: [f64; 3],
-    /// From the pivot to the pad's centre, m (the arm hangs down and back from the pivot).
+    /// From the pivot to the pad face's centre, m.
     pub arm_length_m: f64,
+    /// The arm's slant at rest: its angle from straight down, back toward the driver, rad.
+    /// Pressing turns it forward; the pad's face is square to the arm, so a foot pushing
+    /// along the pad's normal turns the pedal without sliding.
+    pub arm_angle_rad: f64,
     /// Full travel, rad.
     pub travel_rad: f64,
     /// Spring torque at rest (against the stop), N·m.
@@ -46,14 +50,15 @@ impl PedalParams {
     /// The defaults of a compact car's pedal of this kind (as in `compact_car.toml`).
     pub fn default_for(kind: PedalKind) -> PedalParams {
         let (y, preload, rate, cubic, travel) = match kind {
-            PedalKind::Accelerator => (-0.12, 1.5, 8.0, 0.0, 0.30),
+            PedalKind::Accelerator => (-0.13, 1.5, 8.0, 0.0, 0.30),
             PedalKind::Brake => (0.0, 3.0, 20.0, 300.0, 0.25),
-            PedalKind::Clutch => (0.14, 6.0, 25.0, 0.0, 0.35),
+            PedalKind::Clutch => (0.15, 6.0, 25.0, 0.0, 0.35),
         };
         PedalParams {
             kind,
-            pivot_m: [0.80, y, -0.05],
+            pivot_m: [0.626, y, -0.36],
             arm_length_m: 0.22,
+            arm_angle_rad: 0.771,
             travel_rad: travel,
             preload_nm: preload,
             rate_nm_per_rad: rate,
@@ -64,12 +69,22 @@ impl PedalParams {
         }
     }
 
+    /// The arm's own weight's torque about the pivot at angle `phi` (rad from rest) under
+    /// standard gravity, positive pressing (the pad, where the mass is, swings toward hanging
+    /// straight down), N·m.
+    pub fn weight_torque(&self, phi: f64) -> f64 {
+        self.mass_kg * 9.81 * self.arm_length_m * (self.arm_angle_rad - phi).sin()
+    }
+
     /// The spring's torque against pressing at angle `phi` (rad from rest), N·m.
     pub fn spring_torque(&self, phi: f64) -> f64 {
         let phi = phi.max(0.0);
         self.preload_nm + self.rate_nm_per_rad * phi + self.progressive_nm_per_rad3 * phi.powi(3)
     }
 }
+
+/// Half the pad plate's thickness, m.
+const PAD_HALF_THICKNESS_M: Real = 0.01;
 
 /// A pedal in a world.
 #[derive(Clone, Debug)]
@@ -79,8 +94,9 @@ pub struct Pedal {
     joint: ImpulseJointHandle,
 }
 
-/// The lateral axis every pedal turns about: pressing turns the pad forward (+x) and down.
-const AXIS: Vector = Vector::Y;
+/// The lateral axis every pedal turns about: a positive turn about −y takes a pad below the
+/// pivot forward (+x), which is pressing.
+const AXIS: Vector = Vector::NEG_Y;
 
 impl Pedal {
     /// Adds the pedal to `world`, hinged to `car`, resting against its stop.
@@ -88,10 +104,12 @@ impl Pedal {
         let [x, y, z] = params.pivot_m;
         let pivot = Vector::new(x as Real, y as Real, z as Real);
         let l = params.arm_length_m as Real;
-        // The arm hangs straight down from the pivot at rest; the pad is at its end.
+        // In its own frame the arm hangs along −z from the pivot; at rest that frame is turned
+        // back by the arm's slant.
+        let rest = Pedal::rest_rotation(&params);
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
-                .pose(Pose::from_translation(pivot))
+                .pose(Pose::from_parts(pivot, rest))
                 .additional_mass_properties(MassProperties::new(
                     Vector::new(0.0, 0.0, -l),
                     params.mass_kg as Real,
@@ -99,25 +117,54 @@ impl Pedal {
                 ))
                 .can_sleep(false),
         );
+        // The pad: a plate whose face toward the driver (−x in the arm's frame) is at the arm's
+        // end.
         world.insert_collider(
-            ColliderBuilder::cuboid(0.01, 0.04, 0.05)
+            ColliderBuilder::cuboid(PAD_HALF_THICKNESS_M, 0.04, 0.05)
                 .density(0.0)
                 .friction(0.9)
-                .position(Pose::from_translation(Vector::new(-0.01, 0.0, -l))),
+                .position(Pose::from_translation(Vector::new(
+                    PAD_HALF_THICKNESS_M,
+                    0.0,
+                    -l,
+                ))),
             Some(body),
         );
-        // Rotation about +y turns -z (down) toward +x: pressing is a positive angle.
-        let joint = RevoluteJointBuilder::new(AXIS)
+        let mut joint = RevoluteJointBuilder::new(AXIS)
             .local_anchor1(pivot)
             .local_anchor2(Vector::ZERO)
             .limits([0.0, params.travel_rad as Real])
-            .contacts_enabled(false);
+            .contacts_enabled(false)
+            .build();
+        // Zero angle at the slanted rest, not at hanging straight down.
+        let frame1 = joint.data.local_frame1;
+        joint
+            .data
+            .set_local_frame1(Pose::from_parts(frame1.translation, rest * frame1.rotation));
         let joint = world.insert_impulse_joint(car, body, joint);
         Pedal {
             params,
             body,
             joint,
         }
+    }
+
+    fn rest_rotation(params: &PedalParams) -> Rotation {
+        // About +y by the slant takes the hanging arm's end back toward the driver.
+        Rotation::from_rotation_y(params.arm_angle_rad as Real)
+    }
+
+    /// The pad face's centre at rest and its normal toward the driver, in the car frame: where
+    /// a foot comes to press it.
+    pub fn rest_pad_face(&self) -> (Vector, Vector) {
+        let [x, y, z] = self.params.pivot_m;
+        let pivot = Vector::new(x as Real, y as Real, z as Real);
+        let rest = Pedal::rest_rotation(&self.params);
+        let l = self.params.arm_length_m as Real;
+        (
+            pivot + rest * Vector::new(0.0, 0.0, -l),
+            rest * Vector::NEG_X,
+        )
     }
 
     /// The parameters.
@@ -137,8 +184,10 @@ impl Pedal {
 
     /// Angle from rest, rad (positive pressed).
     pub fn angle_rad(&self, world: &PhysicsWorld) -> f64 {
-        let (axis, angle) = world.bodies[self.body].rotation().to_axis_angle();
-        angle as f64 * (axis.y as f64).signum()
+        let relative =
+            Pedal::rest_rotation(&self.params).inverse() * *world.bodies[self.body].rotation();
+        let (axis, angle) = relative.to_axis_angle();
+        angle as f64 * (axis.dot(AXIS) as f64).signum()
     }
 
     /// Travel as a fraction of full travel.

@@ -218,6 +218,14 @@ impl RobotBody {
         self.links.get(name).copied()
     }
 
+    /// The link a body belongs to, if it is one of the robot's.
+    pub fn link_name(&self, body: RigidBodyHandle) -> Option<&str> {
+        self.links
+            .iter()
+            .find(|(_, &handle)| handle == body)
+            .map(|(name, _)| name.as_str())
+    }
+
     /// An actuated joint by name.
     pub fn joint(&self, name: &str) -> Option<&ActuatedJoint> {
         self.joint_index.get(name).map(|&i| &self.joints[i])

@@ -1,0 +1,112 @@
+//! Feet on the pedals in the seated world: a foot presses its pad by contact, the pedal goes
+//! where the foot takes it, the contact force balances the pedal's spring, and the pedal
+//! springs back when the foot lets go.
+
+use chauffeur_physics::cockpit::{load_cockpit, PedalKind};
+use chauffeur_physics::robot::load_kinematics;
+use chauffeur_physics::sim::{SimConfig, WheelSim};
+use std::path::Path;
+
+fn sim() -> WheelSim {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).expect("cockpit");
+    let (robot, kinematics) =
+        load_kinematics(&root.join("scenarios/robot/reemc.urdf")).expect("urdf");
+    WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default()).expect("world")
+}
+
+/// Steps `steps` ms with the feet's IK at 100 Hz; returns the largest foot IK residual.
+fn run(sim: &mut WheelSim, steps: usize) -> f64 {
+    let mut worst: f64 = 0.0;
+    for step in 0..steps {
+        if step % 10 == 0 {
+            worst = worst.max(sim.control_feet(0.01));
+        }
+        sim.physics_step();
+    }
+    worst
+}
+
+fn travel(sim: &WheelSim, kind: PedalKind) -> f64 {
+    sim.pedal(kind).travel(&sim.world)
+}
+
+/// The torque the foot's contact must supply at the pedal's present angle: the spring less
+/// the arm's own weight, N·m.
+fn held_torque(sim: &WheelSim, kind: PedalKind) -> f64 {
+    let pedal = sim.pedal(kind);
+    let phi = pedal.angle_rad(&sim.world);
+    pedal.params().spring_torque(phi) - pedal.params().weight_torque(phi)
+}
+
+#[test]
+fn resting_feet_leave_every_pedal_up() {
+    let mut sim = sim();
+    run(&mut sim, 500);
+    for kind in [PedalKind::Accelerator, PedalKind::Brake, PedalKind::Clutch] {
+        assert!(
+            travel(&sim, kind) < 1e-3,
+            "{kind:?}: {}",
+            travel(&sim, kind)
+        );
+        assert_eq!(sim.pedal_contact_force(kind), 0.0, "{kind:?}");
+    }
+}
+
+#[test]
+fn the_right_foot_presses_the_brake_by_contact_and_it_springs_back() {
+    let mut sim = sim();
+    for target in [0.3, 0.7] {
+        sim.command_pedal(PedalKind::Brake, target);
+        let residual = run(&mut sim, 1500);
+        assert!(residual < 1e-3, "foot IK residual {residual} m");
+        let got = travel(&sim, PedalKind::Brake);
+        assert!(
+            (got - target).abs() < 0.08,
+            "brake at {got}, commanded {target}"
+        );
+        // The pedal is held only by the foot's contact: normal force × arm = the spring's
+        // torque less the arm's weight (the pad is square to the arm).
+        let force = sim.pedal_contact_force(PedalKind::Brake);
+        let arm = sim.pedal(PedalKind::Brake).params().arm_length_m;
+        let held = held_torque(&sim, PedalKind::Brake);
+        eprintln!(
+            "target {target}: travel {got:.3}, force {force:.2} N, torque {:.3} vs held {held:.3}",
+            force * arm
+        );
+        assert!(
+            (force * arm - held).abs() < 0.1 * held,
+            "contact {force:.2} N × {arm} m against {held:.3} N·m held"
+        );
+        // The right foot left the accelerator to do it.
+        assert!(travel(&sim, PedalKind::Accelerator) < 1e-3);
+    }
+    sim.command_pedal(PedalKind::Brake, 0.0);
+    run(&mut sim, 1500);
+    assert!(travel(&sim, PedalKind::Brake) < 0.01);
+    assert_eq!(sim.pedal_contact_force(PedalKind::Brake), 0.0);
+}
+
+#[test]
+fn the_right_foot_works_the_accelerator_and_the_left_the_clutch_past_its_bite() {
+    let mut sim = sim();
+    sim.command_pedal(PedalKind::Accelerator, 0.5);
+    sim.command_pedal(PedalKind::Clutch, 0.9);
+    let residual = run(&mut sim, 1500);
+    assert!(residual < 1e-3, "foot IK residual {residual} m");
+    let accelerator = travel(&sim, PedalKind::Accelerator);
+    assert!(
+        (accelerator - 0.5).abs() < 0.08,
+        "accelerator at {accelerator}"
+    );
+    let clutch = sim.pedal(PedalKind::Clutch);
+    assert!(
+        clutch.engagement(&sim.world) < 0.05,
+        "clutch at {} of its travel still engaged",
+        clutch.travel(&sim.world)
+    );
+    sim.command_pedal(PedalKind::Clutch, 0.0);
+    run(&mut sim, 1500);
+    assert!(sim.pedal(PedalKind::Clutch).engagement(&sim.world) > 0.95);
+    assert!((travel(&sim, PedalKind::Accelerator) - 0.5).abs() < 0.08);
+}
