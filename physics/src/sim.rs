@@ -432,6 +432,44 @@ impl WheelSim {
         self.wheel.update(&self.world);
     }
 
+    /// The name of a body of this world: a robot link or a mechanism.
+    pub fn body_name(&self, handle: RigidBodyHandle) -> String {
+        if let Some(link) = self.body.link_name(handle) {
+            return link.to_string();
+        }
+        let mechanisms = [
+            (self.wheel.body(), "steering wheel"),
+            (self.pedals[0].body(), "accelerator pedal"),
+            (self.pedals[1].body(), "brake pedal"),
+            (self.pedals[2].body(), "clutch pedal"),
+            (self.lever.body(), "gear lever"),
+            (self.stalk.body(), "turn-signal stalk"),
+            (self.handbrake.body(), "handbrake"),
+        ];
+        mechanisms
+            .iter()
+            .find(|(h, _)| *h == handle)
+            .map_or_else(|| "car body".to_string(), |(_, name)| name.to_string())
+    }
+
+    /// Fails, naming the body, its position and its velocities, if any body's state is not
+    /// finite or moves faster than anything in a cockpit can (50 m/s, 200 rad/s): an unstable
+    /// step. `t` is the time reached, s.
+    pub fn check_stable(&self, t: f64) -> Result<(), SimError> {
+        for (handle, body) in self.world.bodies.iter() {
+            let (p, v, w) = (body.translation(), body.linvel(), body.angvel());
+            let finite = p.is_finite() && v.is_finite() && w.is_finite();
+            if !finite || v.length() > 50.0 || w.length() > 200.0 {
+                return Err(error(format!(
+                    "unstable at t = {t:.3} s: the {} is at {p:?} m moving at {v:?} m/s, \
+                     {w:?} rad/s; consider more solver iterations (--solver-iterations)",
+                    self.body_name(handle)
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// A pedal of the cockpit.
     pub fn pedal(&self, kind: PedalKind) -> &Pedal {
         &self.pedals[kind as usize]
@@ -722,14 +760,7 @@ pub fn run_wheel_sim(
             max_squeeze = max_squeeze.max(squeeze);
         }
         // Stability: a NaN or an exploding velocity stops the run, saying when and where.
-        let wheel_body = &sim.world.bodies[sim.wheel.body()];
-        if !wheel_body.translation().is_finite() || wheel_body.angvel().length() > 100.0 {
-            return Err(error(format!(
-                "unstable at t = {t:.3} s: the wheel's state is {:?} / {:?}",
-                wheel_body.translation(),
-                wheel_body.angvel()
-            )));
-        }
+        sim.check_stable(t + dt)?;
         let commanded = amplitude * (omega * (t + dt)).sin();
         let e = (commanded - sim.wheel.angle_rad()).to_degrees();
         sum_sq += e * e;

@@ -108,3 +108,44 @@ fn a_weak_grip_slips_and_the_slip_is_reported() {
     // With the hands off, the wheel no longer follows the command.
     assert!(summary.wheel_max_error_deg > 10.0, "{summary:?}");
 }
+
+#[test]
+fn an_exploding_body_stops_the_run_naming_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    let mut sim =
+        chauffeur_physics::sim::WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+            .unwrap();
+    sim.physics_step();
+    assert_eq!(sim.check_stable(0.001), Ok(()));
+    let handbrake = sim.handbrake.body();
+    sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::new(0.0, 500.0, 0.0), true);
+    let error = sim.check_stable(0.002).unwrap_err().to_string();
+    assert!(
+        error.starts_with("unstable at t = 0.002 s: the handbrake is at"),
+        "{error}"
+    );
+    let knee = sim.body.link("leg_left_4_link").unwrap();
+    sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::ZERO, true);
+    sim.world.bodies[knee].set_linvel(rapier3d::prelude::Vector::new(f32::NAN, 0.0, 0.0), true);
+    let error = sim.check_stable(0.002).unwrap_err().to_string();
+    assert!(error.contains("the leg_left_4_link is at"), "{error}");
+}
+
+#[test]
+fn a_pedal_out_of_the_feet_reach_is_an_error_naming_the_foot() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    cockpit.clutch.pivot_m = [1.6, 0.15, -0.36];
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    let error =
+        chauffeur_physics::sim::WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+            .err()
+            .expect("the clutch is out of reach")
+            .to_string();
+    assert!(
+        error.starts_with("the left foot cannot reach its pedal's pad at"),
+        "{error}"
+    );
+}
