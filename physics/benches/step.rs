@@ -1,5 +1,6 @@
 //! `step`: one 1 kHz physics step of the full world — the seated robot (torso, both arms,
-//! both legs), the steering wheel, both hands grasping the rim — in µs, with each setting tried
+//! both legs), every mechanism of the cockpit (wheel, three pedals, gear lever, stalk,
+//! handbrake), both hands grasping the rim, the feet resting off their pedals — in µs, with each setting tried
 //! printed side by side (see `benches/README.md` for the figures and what they cost).
 
 use chauffeur_physics::cockpit::load_cockpit;
@@ -42,6 +43,17 @@ fn no_collision_groups(sim: &mut WheelSim) {
     }
 }
 
+/// The right foot holding the brake at half travel (legs awake, foot–pad contact).
+fn braking(sim: &mut WheelSim) {
+    sim.command_pedal(chauffeur_physics::cockpit::PedalKind::Brake, 0.5);
+    for step in 0..1500 {
+        if step % 10 == 0 {
+            sim.control_feet(0.01);
+        }
+        sim.physics_step();
+    }
+}
+
 type Tweak = fn(&mut WheelSim);
 
 fn step(c: &mut Criterion) {
@@ -57,7 +69,7 @@ fn step(c: &mut Criterion) {
         lock_torso,
         ..SimConfig::default()
     };
-    let settings: [(&str, SimConfig, Option<Tweak>); 11] = [
+    let settings: [(&str, SimConfig, Option<Tweak>); 13] = [
         ("torso driven, 4 iterations", iterations(4, false), None),
         ("torso driven, 2 iterations", driven.clone(), None),
         ("torso driven, 1 iteration", iterations(1, false), None),
@@ -85,6 +97,8 @@ fn step(c: &mut Criterion) {
             Some(no_sleeping),
         ),
         ("1 iteration, CCD off", iterations(1, true), Some(no_ccd)),
+        ("default, right foot braking", SimConfig::default(), Some(braking)),
+        ("1 iteration, right foot braking", iterations(1, true), Some(braking)),
     ];
     println!("  {:<38} {:>7} {:>7}", "setting", "awake", "asleep");
     for (name, config, tweak) in settings {
