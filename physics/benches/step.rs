@@ -97,8 +97,16 @@ fn step(c: &mut Criterion) {
             Some(no_sleeping),
         ),
         ("1 iteration, CCD off", iterations(1, true), Some(no_ccd)),
-        ("default, right foot braking", SimConfig::default(), Some(braking)),
-        ("1 iteration, right foot braking", iterations(1, true), Some(braking)),
+        (
+            "default, right foot braking",
+            SimConfig::default(),
+            Some(braking),
+        ),
+        (
+            "1 iteration, right foot braking",
+            iterations(1, true),
+            Some(braking),
+        ),
     ];
     println!("  {:<38} {:>7} {:>7}", "setting", "awake", "asleep");
     for (name, config, tweak) in settings {

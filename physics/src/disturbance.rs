@@ -7,10 +7,15 @@
 //! whole time history, sampled at the physics rate, so a run can replay it exactly: the same
 //! file and seed give the same samples, bit for bit.
 //!
-//! Model and its limits: the body follows the road rigidly (no suspension): heave is the mean
-//! of the four wheel heights, pitch the front–rear difference over the wheelbase, roll the
-//! left–right difference over the track; left and right tracks are independent profiles,
-//! the rear wheels meet the front ones' road a wheelbase later. The profile is synthesised as
+//! Model and its limits: each wheel's road height goes through a quarter-car suspension (a
+//! sprung corner of the body on a spring and damper over an unsprung wheel on its tyre; by
+//! default 1.3 Hz body bounce at 30 % damping, 11 Hz wheel hop, unsprung mass 12 % of the
+//! sprung), or straight to the body with `suspension = "rigid"`. Heave is the mean of the four
+//! body corners, pitch the front–rear difference over the wheelbase, roll the left–right
+//! difference over the track; left and right tracks are independent profiles, the rear wheels
+//! meet the front ones' road a wheelbase later. The corners are independent (no anti-roll
+//! bar, no pitch–heave coupling beyond the geometry). Sweeps and impulses move the body
+//! directly, as a shaker table would. The profile is synthesised as
 //! a sum of cosines with seeded random phases whose amplitudes follow the class's displacement
 //! PSD, G(n) = G(n0)·(n/n0)^−2 with n0 = 0.1 cycle/m, over 0.011–2.83 cycles/m.
 
@@ -90,6 +95,55 @@ struct RawRoad {
     speed_mps: Spanned<f64>,
     wheelbase_m: f64,
     track_m: f64,
+    #[serde(default)]
+    suspension: Option<Spanned<String>>,
+    #[serde(default)]
+    body_hz: Option<Spanned<f64>>,
+    #[serde(default)]
+    body_damping_ratio: Option<Spanned<f64>>,
+    #[serde(default)]
+    wheel_hop_hz: Option<Spanned<f64>>,
+    #[serde(default)]
+    unsprung_ratio: Option<Spanned<f64>>,
+}
+
+/// A quarter car: the body's corner (sprung) on a spring and damper over the wheel
+/// (unsprung) on its tyre, both per unit sprung mass.
+#[derive(Clone, Copy)]
+struct QuarterCar {
+    /// Body bounce: ω_b² = k_s/m_s, 1/s².
+    body_w2: f64,
+    /// 2ζω_b = c_s/m_s, 1/s.
+    body_c: f64,
+    /// Wheel hop: ω_w² = k_t/m_u, 1/s².
+    wheel_w2: f64,
+    /// m_u/m_s.
+    mass_ratio: f64,
+}
+
+impl QuarterCar {
+    /// The body corner's height over a road height sequence sampled every `dt`, starting at
+    /// rest on the first sample (semi-implicit Euler in ten substeps per sample).
+    fn filter(&self, road: &[f64], dt: f64) -> Vec<f64> {
+        let Some(&first) = road.first() else {
+            return Vec::new();
+        };
+        let (mut zs, mut vs, mut zu, mut vu) = (first, 0.0, first, 0.0);
+        let h = dt / 10.0;
+        road.iter()
+            .map(|&zr| {
+                for _ in 0..10 {
+                    let suspension = self.body_w2 * (zu - zs) + self.body_c * (vu - vs);
+                    let tyre = self.wheel_w2 * self.mass_ratio * (zr - zu);
+                    vs += h * suspension;
+                    vu += h * (tyre - suspension) / self.mass_ratio;
+                    zs += h * vs;
+                    zu += h * vu;
+                }
+                zs
+            })
+            .collect()
+    }
 }
 
 #[derive(Deserialize)]
@@ -203,13 +257,56 @@ pub fn parse_disturbance(
                 .map(|&(nf, a, ph)| a * (TAU * nf * x + ph).cos())
                 .sum()
         };
+        let positive = |field: &str, value: &Option<Spanned<f64>>, default: f64| match value {
+            None => Ok(default),
+            Some(v) if v.get_ref().is_finite() && *v.get_ref() > 0.0 => Ok(*v.get_ref()),
+            Some(v) => Err(error_at(
+                v.span().start,
+                format!(
+                    "`road.{field}` is {}, expected a positive number",
+                    v.get_ref()
+                ),
+            )),
+        };
+        let quarter_car = match road.suspension.as_ref().map(|s| (s.get_ref().as_str(), s)) {
+            None | Some(("quarter_car", _)) => {
+                let body_w = TAU * positive("body_hz", &road.body_hz, 1.3)?;
+                let zeta = positive("body_damping_ratio", &road.body_damping_ratio, 0.3)?;
+                let wheel_w = TAU * positive("wheel_hop_hz", &road.wheel_hop_hz, 11.0)?;
+                Some(QuarterCar {
+                    body_w2: body_w * body_w,
+                    body_c: 2.0 * zeta * body_w,
+                    wheel_w2: wheel_w * wheel_w,
+                    mass_ratio: positive("unsprung_ratio", &road.unsprung_ratio, 0.12)?,
+                })
+            }
+            Some(("rigid", _)) => None,
+            Some((other, spanned)) => {
+                return Err(error_at(
+                    spanned.span().start,
+                    format!("unknown suspension `{other}`, expected quarter_car or rigid"),
+                ))
+            }
+        };
         let lag = road.wheelbase_m / speed;
-        for (k, sample) in samples.iter_mut().enumerate() {
+        // The four wheels' road heights: front left, front right, rear left, rear right.
+        let mut corners: [Vec<f64>; 4] = Default::default();
+        for k in 0..samples.len() {
             let t = k as f64 * dt;
             let x_front = speed * t + road.wheelbase_m;
             let x_rear = speed * (t - lag) + road.wheelbase_m;
-            let (fl, fr) = (height(&tracks[0], x_front), height(&tracks[1], x_front));
-            let (rl, rr) = (height(&tracks[0], x_rear), height(&tracks[1], x_rear));
+            corners[0].push(height(&tracks[0], x_front));
+            corners[1].push(height(&tracks[1], x_front));
+            corners[2].push(height(&tracks[0], x_rear));
+            corners[3].push(height(&tracks[1], x_rear));
+        }
+        if let Some(quarter_car) = quarter_car {
+            for corner in corners.iter_mut() {
+                *corner = quarter_car.filter(corner, dt);
+            }
+        }
+        for (k, sample) in samples.iter_mut().enumerate() {
+            let (fl, fr, rl, rr) = (corners[0][k], corners[1][k], corners[2][k], corners[3][k]);
             sample.heave_m += 0.25 * (fl + fr + rl + rr);
             sample.pitch_rad += ((rl + rr) - (fl + fr)) * 0.5 / road.wheelbase_m;
             sample.roll_rad += ((fl + rl) - (fr + rr)) * 0.5 / road.track_m;

@@ -106,3 +106,46 @@ fn bad_files_name_the_position() {
         );
     }
 }
+
+#[test]
+fn the_suspension_filters_the_road_the_body_feels() {
+    let road = |suspension: &str| {
+        let text = format!("duration_s = 20.0\n[road]\nclass = \"C\"\nspeed_mps = 15.0\nwheelbase_m = 2.55\ntrack_m = 1.5\nsuspension = \"{suspension}\"\n");
+        parse_disturbance("road.toml", &text, 3, 0.001).unwrap()
+    };
+    let (rigid, sprung) = (road("rigid"), road("quarter_car"));
+    let heave_acc = |d: &chauffeur_physics::disturbance::Disturbance| {
+        let h: Vec<f64> = d.samples.iter().map(|s| s.heave_m).collect();
+        rms(h.windows(3).map(|w| (w[2] - 2.0 * w[1] + w[0]) / 1e-6))
+    };
+    let heave =
+        |d: &chauffeur_physics::disturbance::Disturbance| rms(d.samples.iter().map(|s| s.heave_m));
+    // The tyre and the damper take out the harsh part: the body's vertical acceleration is a
+    // small fraction of the road's, while the slow undulations still come through.
+    let (a_rigid, a_sprung) = (heave_acc(&rigid), heave_acc(&sprung));
+    println!("heave acceleration RMS rigid {a_rigid:.2}, quarter car {a_sprung:.2} m/s²; heave RMS {:.4} / {:.4} m", heave(&rigid), heave(&sprung));
+    assert!(a_sprung < 0.25 * a_rigid, "{a_sprung} vs {a_rigid} m/s²");
+    assert!(
+        (0.5..2.0).contains(&(heave(&sprung) / heave(&rigid))),
+        "{} vs {} m",
+        heave(&sprung),
+        heave(&rigid)
+    );
+    // A class C road at 54 km/h: the body's heave acceleration is a few tenths of a g at most.
+    assert!((0.1..3.0).contains(&a_sprung), "{a_sprung} m/s²");
+    // Quarter car is the default.
+    let default_text = "duration_s = 20.0\n[road]\nclass = \"C\"\nspeed_mps = 15.0\nwheelbase_m = 2.55\ntrack_m = 1.5\n";
+    let default = parse_disturbance("road.toml", default_text, 3, 0.001).unwrap();
+    assert_eq!(default, sprung);
+    let bad = parse_disturbance(
+        "road.toml",
+        &format!("{default_text}suspension = \"air\"\n"),
+        3,
+        0.001,
+    )
+    .unwrap_err();
+    assert_eq!(
+        bad.to_string(),
+        "road.toml:7:14: error: unknown suspension `air`, expected quarter_car or rigid"
+    );
+}
