@@ -149,3 +149,24 @@ fn a_pedal_out_of_the_feet_reach_is_an_error_naming_the_foot() {
         "{error}"
     );
 }
+
+#[test]
+fn a_robot_without_a_limb_the_cockpit_needs_is_an_error_naming_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (mut robot, _) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    // No left leg below the knee.
+    robot.joints.retain(|j| {
+        !["leg_left_5_joint", "leg_left_6_joint", "left_sole_joint"].contains(&j.name.as_str())
+    });
+    robot.links.retain(|l| {
+        !["leg_left_5_link", "leg_left_6_link", "left_sole_link"].contains(&l.name.as_str())
+    });
+    let kinematics = chauffeur_physics::robot::Kinematics::from_robot(&robot).unwrap();
+    let error =
+        chauffeur_physics::sim::WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+            .err()
+            .expect("no left foot")
+            .to_string();
+    assert_eq!(error, "no link `left_sole_link` in the robot");
+}
