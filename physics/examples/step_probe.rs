@@ -13,7 +13,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml"))?;
     let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf"))?;
-    let mut sim = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())?;
+    // `STEP_PROBE_ITERATIONS=N` and `STEP_PROBE_AWAKE=1` (no sleeping) select a setting.
+    let config = SimConfig {
+        solver_iterations: std::env::var("STEP_PROBE_ITERATIONS").map_or(Ok(2), |v| v.parse())?,
+        ..SimConfig::default()
+    };
+    let mut sim = WheelSim::new(&cockpit, &robot, &kinematics, &config)?;
+    if std::env::var("STEP_PROBE_AWAKE").is_ok() {
+        for (_, body) in sim.world.bodies.iter_mut() {
+            body.activation_mut().time_until_sleep = f32::MAX;
+        }
+    }
     let started = Instant::now();
     for _ in 0..steps {
         sim.physics_step();
