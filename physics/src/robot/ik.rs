@@ -15,7 +15,9 @@ use std::collections::HashMap;
 #[derive(Clone, Debug)]
 pub struct Chain {
     joints: Vec<usize>,
-    tip: usize,
+    /// Every joint from the first one down to the tip link, fixed ones included, root first:
+    /// what forward kinematics walks along the chain.
+    path: Vec<usize>,
     names: Vec<String>,
     limits: Vec<(f64, f64)>,
 }
@@ -49,6 +51,7 @@ impl Kinematics {
             .link(tip_link)
             .ok_or_else(|| format!("no link `{tip_link}` in the robot"))?;
         let mut joints = Vec::new();
+        let mut path = Vec::new();
         let mut link = tip;
         loop {
             let Some(idx) = self.joints().iter().position(|j| j.child == link) else {
@@ -57,6 +60,7 @@ impl Kinematics {
                 ));
             };
             let joint = &self.joints()[idx];
+            path.push(idx);
             if matches!(joint.kind, JointKind::Revolute { .. }) {
                 joints.push(idx);
             }
@@ -66,6 +70,7 @@ impl Kinematics {
             link = joint.parent;
         }
         joints.reverse();
+        path.reverse();
         let names = joints
             .iter()
             .map(|&j| self.joints()[j].name.clone())
@@ -79,7 +84,7 @@ impl Kinematics {
             .collect();
         Ok(Chain {
             joints,
-            tip,
+            path,
             names,
             limits,
         })
@@ -202,7 +207,14 @@ fn solve_from(
     } else {
         3
     };
-    let mut values = others.clone();
+    // The chain's base does not move with the chain: placed once, then each iteration walks
+    // only the chain (the same products in the same order as the whole tree's kinematics).
+    let base = match chain.path.first() {
+        Some(&first) => kinematics.poses(others)[kinematics.joints()[first].parent],
+        None => Isometry3::identity(),
+    };
+    // Each chain joint's child frame, then the tool's.
+    let mut frames: Vec<Isometry3<f64>> = vec![Isometry3::identity(); n];
     let mut best = IkSolution {
         q: q.clone(),
         residual_m: f64::INFINITY,
@@ -210,11 +222,21 @@ fn solve_from(
         iterations: 0,
     };
     for iteration in 0..=config.max_iters {
-        for (name, value) in chain.names.iter().zip(&q) {
-            values.insert(name.clone(), *value);
+        let mut frame = base;
+        let mut col = 0;
+        for &idx in &chain.path {
+            let joint = &kinematics.joints()[idx];
+            frame *= joint.origin;
+            if matches!(joint.kind, JointKind::Revolute { .. }) {
+                frame *= Isometry3::from_parts(
+                    rapier3d::na::Translation3::identity(),
+                    rapier3d::na::UnitQuaternion::from_axis_angle(&joint.axis, q[col]),
+                );
+                frames[col] = frame;
+                col += 1;
+            }
         }
-        let poses = kinematics.poses(&values);
-        let tool = poses[chain.tip];
+        let tool = frame;
         let position_error: Vector3<f64> = target.translation.vector - tool.translation.vector;
         let rotation_error: Vector3<f64> =
             (target.rotation * tool.rotation.inverse()).scaled_axis();
@@ -242,7 +264,7 @@ fn solve_from(
         let mut jacobian = DMatrix::<f64>::zeros(rows, n);
         for (col, &joint_idx) in chain.joints.iter().enumerate() {
             let joint = &kinematics.joints()[joint_idx];
-            let frame = poses[joint.child];
+            let frame = frames[col];
             let axis = frame.rotation * joint.axis.into_inner();
             let lever = tool.translation.vector - frame.translation.vector;
             let linear = axis.cross(&lever);
