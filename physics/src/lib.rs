@@ -1,9 +1,16 @@
-//! The physics layer of chauffeur: the seated REEM-C robot and, in later work, the cockpit's
-//! mechanisms in a Rapier world. No grammar here.
+//! The physics layer of chauffeur: the seated REEM-C robot and the cockpit's mechanisms in a
+//! Rapier world. No grammar here; this crate does not know what a terminal is.
 //!
-//! Today: [`robot`] — the project's own REEM-C URDF, its forward kinematics (checked against
-//! the fact table's derived numbers) and hand IK; [`cockpit`] — the steering wheel in a Rapier
-//! world, characterised by tests.
+//! - [`robot`] — the project's own REEM-C URDF, its forward kinematics (checked against the
+//!   fact table's derived numbers), hand and foot IK, and the robot in Rapier as multibodies
+//!   with motors capped at the effort limits.
+//! - [`cockpit`] — the cockpit file and each mechanism (wheel, pedals, gear lever, stalk,
+//!   handbrake), each characterised by tests.
+//! - [`disturbance`] — seeded car-body motion (roads through a suspension, sweeps, impulses)
+//!   and acceleration profiles.
+//! - [`sim`] — the whole seated world: hands grasping the rim, feet pressing pedals by
+//!   contact, the car-frame loads of a disturbance, the wheel-turning run of `chauffeur sim`.
+//! - [`characterize`] — each mechanism's measured characteristic, as curves.
 
 #![warn(missing_docs)]
 

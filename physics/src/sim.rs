@@ -235,7 +235,7 @@ impl WheelSim {
     /// and grabs. Fails, naming the hand, if a grab point cannot be reached.
     ///
     /// From `config` it takes the solver iterations and the torso's locking. The world is the
-    /// car's frame: a disturbance moves it, and [`WheelSim::disturb`] applies the loads that
+    /// car's frame: a disturbance moves it, and [`WheelSim::step`] applies the loads that
     /// motion puts on every body.
     pub fn new(
         cockpit: &CockpitConfig,
@@ -475,9 +475,9 @@ impl WheelSim {
         &self.pedals[kind as usize]
     }
 
-    /// Sends the foot that works `kind` (see [`foot_for`]) to it and has it press to `travel`,
-    /// a fraction of full travel (0 rests the foot just off the pad). The foot moves at the
-    /// next [`WheelSim::control_feet`].
+    /// Sends the foot that works `kind` (the right one the accelerator and the brake, the left
+    /// the clutch) to it and has it press to `travel`, a fraction of full travel (0 rests the
+    /// foot just off the pad). The foot moves at the next [`WheelSim::control_feet`].
     pub fn command_pedal(&mut self, kind: PedalKind, travel: f64) {
         let side = foot_for(kind);
         if let Some(foot) = self.feet.iter_mut().find(|f| f.side == side) {
