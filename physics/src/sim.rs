@@ -143,8 +143,8 @@ const GRASP_OFFSET: [f64; 3] = [0.13, 0.02, 0.0];
 /// Weight of the sole's orientation error in its IK, m/rad (a foot presses flat on its pad).
 const FOOT_ORIENTATION_WEIGHT: f64 = 0.3;
 
-/// The seated robot with both hands on the wheel, ready to step: the world of `chauffeur sim`
-/// and of the `step` benchmark.
+/// The seated robot in the whole cockpit with both hands on the wheel and the feet resting off
+/// their pedals, ready to step: the world of `chauffeur sim` and of the `step` benchmark.
 pub struct WheelSim {
     /// Rapier's world.
     pub world: PhysicsWorld,
@@ -176,6 +176,11 @@ struct Foot {
     pedal: usize,
     /// Commanded travel, a fraction of the pedal's full travel (0: resting just off the pad).
     travel: f64,
+    /// The pad angle the foot's last target was turned to, rad.
+    angle: f64,
+    /// On its pad and pressing (set once the foot hovers over the pad, cleared when it is sent
+    /// to rest or to another pedal).
+    pressing: bool,
     /// The bodies of the leg, woken when its target moves (an idle leg falls asleep).
     links: Vec<RigidBodyHandle>,
 }
@@ -183,8 +188,15 @@ struct Foot {
 /// How far a resting foot stays off its pad, m: beyond Rapier's 2 cm contact prediction
 /// distance, so that a resting foot makes no contact pair (and an idle leg can fall asleep).
 const FOOT_REST_GAP_M: f64 = 0.025;
-/// The point of the sole that presses (the ball of the foot), in the sole frame, m.
+/// The point of the sole that presses (the ball of the foot), in the right sole's frame, m
+/// (the foot's box is 1 cm off the sole frame's centre line, outward; the left is the mirror).
 const FOOT_BALL: [f64; 3] = [0.06, -0.01, 0.002];
+
+/// The ball of the foot for a side (see [`FOOT_BALL`]).
+fn foot_ball(side: &str) -> NaVector<f64> {
+    let [x, y, z] = FOOT_BALL;
+    NaVector::new(x, if side == "left" { -y } else { y }, z)
+}
 
 /// Which foot works a pedal: the right one the accelerator and the brake, the left the clutch.
 fn foot_for(kind: PedalKind) -> &'static str {
@@ -198,10 +210,10 @@ fn to_na(v: Vector) -> NaVector<f64> {
     NaVector::new(v.x as f64, v.y as f64, v.z as f64)
 }
 
-/// Where the sole goes, in the car frame, to be flat on `pedal`'s pad turned to `phi` (rad
-/// from rest) with the ball of the foot at the pad face's centre, `offset` off the face along
-/// its normal (negative: into it, which is what makes the foot push).
-fn sole_target(pedal: &Pedal, phi: f64, offset: f64) -> Isometry3<f64> {
+/// Where the `side` sole goes, in the car frame, to be flat on `pedal`'s pad turned to `phi`
+/// (rad from rest) with the ball of the foot at the pad face's centre, `offset` off the face
+/// along its normal (negative: into it, which is what makes the foot push).
+fn sole_target(pedal: &Pedal, side: &str, phi: f64, offset: f64) -> Isometry3<f64> {
     let (centre, normal) = pedal.rest_pad_face();
     let (centre, z) = (to_na(centre), to_na(normal));
     let y = NaVector::y();
@@ -209,7 +221,7 @@ fn sole_target(pedal: &Pedal, phi: f64, offset: f64) -> Isometry3<f64> {
     let rotation = UnitQuaternion::from_rotation_matrix(&rapier3d::na::Rotation3::from_matrix(
         &rapier3d::na::Matrix3::from_columns(&[x, y, z]),
     ));
-    let ball = rotation * NaVector::from(FOOT_BALL);
+    let ball = rotation * foot_ball(side);
     let rest = Isometry3::from_parts(Translation3::from(centre + z * offset - ball), rotation);
     let pivot = NaVector::from(pedal.params().pivot_m);
     let turn = Isometry3::from_parts(
@@ -219,13 +231,16 @@ fn sole_target(pedal: &Pedal, phi: f64, offset: f64) -> Isometry3<f64> {
     turn * rest
 }
 
-/// How far ahead of the pad's present angle a pressing foot is sent, rad (6.6 mm at a
+/// How far ahead of the pad's present angle a pressing foot may be sent, rad (2.2 cm at a
 /// 0.22 m arm): the foot turns with the pad instead of sweeping ahead of it, so it stays flat
-/// on the pad and does not slide off its edge.
-const PRESS_LEAD_RAD: f64 = 0.03;
-/// How far a foot's target moves per control period, m (0.5 m/s at 100 Hz): a straight path,
-/// where joint-by-joint velocity limits alone would bow it into a neighbouring pad.
-const FOOT_STEP_M: f64 = 0.005;
+/// on the pad and does not slide off its edge, yet can push as hard as the pedal needs (the
+/// motors' force grows with how far the foot is behind its target).
+const PRESS_LEAD_RAD: f64 = 0.1;
+/// How much further a pressing foot's target turns per control period, rad.
+const PRESS_STEP_RAD: f64 = 0.03;
+/// How fast a foot's target moves, m/s, along a straight path (joint-by-joint velocity limits
+/// alone would bow the path into a neighbouring pad).
+const FOOT_SPEED_MPS: f64 = 0.5;
 /// How far into the pad a foot holding a pedal is sent, m: the motors' stiffness turns it into
 /// the force that holds the pedal against its spring.
 const PRESS_DEPTH_M: f64 = 0.002;
@@ -327,7 +342,7 @@ impl WheelSim {
             let chain = kinematics
                 .chain(&format!("leg_{side}_1_joint"), &format!("{side}_sole_link"))
                 .map_err(error)?;
-            let target_car = sole_target(&pedals[pedal], 0.0, FOOT_REST_GAP_M);
+            let target_car = sole_target(&pedals[pedal], side, 0.0, FOOT_REST_GAP_M);
             let target = pelvis_iso.inverse() * target_car;
             let warm: Vec<f64> = chain
                 .joint_names()
@@ -353,6 +368,8 @@ impl WheelSim {
                 q: solution.q,
                 pedal,
                 travel: 0.0,
+                angle: 0.0,
+                pressing: false,
                 links,
             });
         }
@@ -481,6 +498,9 @@ impl WheelSim {
     pub fn command_pedal(&mut self, kind: PedalKind, travel: f64) {
         let side = foot_for(kind);
         if let Some(foot) = self.feet.iter_mut().find(|f| f.side == side) {
+            if foot.pedal != kind as usize || travel <= 0.0 {
+                foot.pressing = false;
+            }
             foot.pedal = kind as usize;
             foot.travel = travel.clamp(0.0, 1.0);
         }
@@ -498,7 +518,7 @@ impl WheelSim {
         let mut targets = HashMap::new();
         for foot in self.feet.iter_mut() {
             let pedal = &self.pedals[foot.pedal];
-            let hover = sole_target(pedal, 0.0, FOOT_REST_GAP_M);
+            let hover = sole_target(pedal, foot.side, 0.0, FOOT_REST_GAP_M);
             // Where the sole is sent now (the last targets' forward kinematics).
             let mut q = self.posture.clone();
             for (name, value) in foot.chain.joint_names().iter().zip(&foot.q) {
@@ -511,23 +531,32 @@ impl WheelSim {
             else {
                 continue;
             };
-            // A foot arriving from another pedal first hovers over this one's pad, then
-            // presses: over the pad means off the pad's present hover point only along its
-            // normal (the direction of pressing).
+            // A foot arriving from another pedal first hovers over this one's pad (off the hover
+            // point only along the pad's normal, the direction of pressing), then presses.
             let now = pedal.angle_rad(&self.world);
-            let over = sole_target(pedal, now, FOOT_REST_GAP_M);
-            let normal = over.rotation * NaVector::z();
-            let off = sole.translation.vector - over.translation.vector;
-            let over_pad = (off - normal * off.dot(&normal)).norm() < 0.004;
-            let goal = if foot.travel > 0.0 && over_pad {
+            if foot.travel > 0.0 && !foot.pressing {
+                let normal = hover.rotation * NaVector::z();
+                let off = sole.translation.vector - hover.translation.vector;
+                if (off - normal * off.dot(&normal)).norm() < 0.004 {
+                    foot.pressing = true;
+                    foot.angle = now;
+                }
+            }
+            let goal = if foot.pressing {
                 let goal = foot.travel * pedal.params().travel_rad;
-                sole_target(pedal, goal.min(now + PRESS_LEAD_RAD), -PRESS_DEPTH_M)
+                // Ahead of the pad by up to PRESS_LEAD_RAD, turning PRESS_STEP_RAD further per
+                // period while the pad lags: a stalled pad is pushed harder, never far past it.
+                foot.angle = goal
+                    .min(foot.angle.max(now) + PRESS_STEP_RAD)
+                    .min(now + PRESS_LEAD_RAD);
+                sole_target(pedal, foot.side, foot.angle, -PRESS_DEPTH_M)
             } else {
+                foot.angle = 0.0;
                 hover
             };
-            // Straight toward the goal, at most FOOT_STEP_M per control period.
+            // Straight toward the goal, at the foot's speed.
             let step = goal.translation.vector - sole.translation.vector;
-            let fraction = (FOOT_STEP_M / step.norm().max(1e-12)).min(1.0);
+            let fraction = (FOOT_SPEED_MPS * period_s / step.norm().max(1e-12)).min(1.0);
             let target_car = Isometry3::from_parts(
                 Translation3::from(sole.translation.vector + step * fraction),
                 sole.rotation.slerp(&goal.rotation, fraction),
