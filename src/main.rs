@@ -119,6 +119,11 @@ enum Command {
         /// (about twice the cost per step: both arms then share one 16-DoF multibody).
         #[arg(long)]
         drive_torso: bool,
+        /// A pedal a foot presses and holds during the run, to a fraction of its travel, as
+        /// PEDAL=TRAVEL (accelerator, brake or clutch; e.g. brake=0.5). Repeat for the other
+        /// foot; the summary then reports each hold.
+        #[arg(long = "pedal", value_name = "PEDAL=TRAVEL")]
+        pedals: Vec<String>,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     States {
@@ -219,6 +224,7 @@ fn main() -> ExitCode {
             seed,
             solver_iterations,
             drive_torso,
+            pedals,
         } => sim::run(
             &cockpit,
             seconds,
@@ -227,6 +233,7 @@ fn main() -> ExitCode {
             sim::Physics {
                 solver_iterations: solver_iterations as usize,
                 lock_torso: !drive_torso,
+                pedals,
             },
         ),
         Command::Characterize { cockpit, out } => characterize::run(&cockpit, &out),

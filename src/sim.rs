@@ -3,9 +3,10 @@
 use crate::output::{self, Failure};
 use chauffeur_grammar::generator::DEFAULT_SEED;
 use chauffeur_physics::cockpit::load_cockpit;
+use chauffeur_physics::cockpit::PedalKind;
 use chauffeur_physics::disturbance::load_disturbance;
 use chauffeur_physics::robot::load_kinematics;
-use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
+use chauffeur_physics::sim::{pedal_name, run_wheel_sim, SimConfig};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -13,6 +14,33 @@ use std::process::ExitCode;
 pub struct Physics {
     pub solver_iterations: usize,
     pub lock_torso: bool,
+    /// `PEDAL=TRAVEL` holds, as given.
+    pub pedals: Vec<String>,
+}
+
+/// Reads a `--pedal PEDAL=TRAVEL` argument.
+fn parse_pedal(arg: &str) -> Result<(PedalKind, f64), Failure> {
+    let (name, travel) = arg.split_once('=').ok_or_else(|| {
+        Failure::Message(format!(
+            "--pedal {arg}: expected PEDAL=TRAVEL, e.g. --pedal brake=0.5"
+        ))
+    })?;
+    let kind = match name.trim() {
+        "accelerator" => PedalKind::Accelerator,
+        "brake" => PedalKind::Brake,
+        "clutch" => PedalKind::Clutch,
+        other => {
+            return Err(Failure::Message(format!(
+                "--pedal {arg}: unknown pedal `{other}`, expected accelerator, brake or clutch"
+            )))
+        }
+    };
+    match travel.trim().parse::<f64>() {
+        Ok(t) if (0.0..=1.0).contains(&t) => Ok((kind, t)),
+        _ => Err(Failure::Message(format!(
+            "--pedal {arg}: the travel must be a fraction of full travel from 0 to 1, found `{travel}`"
+        ))),
+    }
 }
 
 pub fn run(
@@ -27,6 +55,11 @@ pub fn run(
             "--seconds must be a positive number, found {seconds}"
         )));
     }
+    let pedals = physics
+        .pedals
+        .iter()
+        .map(|arg| parse_pedal(arg))
+        .collect::<Result<Vec<_>, _>>()?;
     let cockpit = load_cockpit(cockpit_path).map_err(|e| Failure::Message(e.to_string()))?;
     let urdf = cockpit.robot_urdf.clone().ok_or_else(|| {
         Failure::Message(format!(
@@ -55,6 +88,7 @@ pub fn run(
         disturbance,
         solver_iterations: physics.solver_iterations,
         lock_torso: physics.lock_torso,
+        pedals,
         ..SimConfig::default()
     };
     let show_progress = seconds > 3.0;
@@ -75,10 +109,30 @@ pub fn run(
     }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
+    // Pedal holds only when asked for, so the default line keeps its documented keys.
+    let pedals = if summary.pedals.is_empty() {
+        String::new()
+    } else {
+        let holds: Vec<String> = summary
+            .pedals
+            .iter()
+            .map(|h| {
+                format!(
+                    "{{\"pedal\":\"{}\",\"commanded\":{},\"mean_travel\":{:.4},\"max_travel_error\":{:.4},\"max_contact_force_n\":{:.2}}}",
+                    pedal_name(h.pedal),
+                    h.commanded,
+                    h.mean_travel,
+                    h.max_travel_error,
+                    h.max_contact_force_n
+                )
+            })
+            .collect();
+        format!(",\"pedals\":[{}]", holds.join(","))
+    };
     output::line(
         &mut out,
         &format!(
-            "{{\"steps\":{},\"wall_s\":{:.3},\"us_per_step\":{:.1},\"wheel_rms_error_deg\":{:.4},\"wheel_max_error_deg\":{:.4},\"max_squeeze_force_n\":{:.3},\"grasp_slips\":{},\"max_ik_residual_m\":{:.2e}}}",
+            "{{\"steps\":{},\"wall_s\":{:.3},\"us_per_step\":{:.1},\"wheel_rms_error_deg\":{:.4},\"wheel_max_error_deg\":{:.4},\"max_squeeze_force_n\":{:.3},\"grasp_slips\":{},\"max_ik_residual_m\":{:.2e}{pedals}}}",
             summary.steps,
             summary.wall_s,
             summary.us_per_step,

@@ -557,3 +557,62 @@ fn characterize_writes_a_csv_and_a_png_per_mechanism() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn sim_holds_pedals_with_the_feet_and_refuses_bad_holds() {
+    let held = chauffeur(&[
+        "sim",
+        "scenarios/cockpit/compact_car.toml",
+        "--seconds",
+        "2",
+        "--pedal",
+        "brake=0.5",
+        "--pedal",
+        "clutch=0.8",
+    ]);
+    assert_eq!(held.status.code(), Some(0), "{}", text(&held.stderr));
+    let value: serde_json::Value = serde_json::from_str(text(&held.stdout).trim()).expect("JSON");
+    let pedals = value["pedals"].as_array().expect("pedals");
+    assert_eq!(pedals.len(), 2);
+    assert_eq!(pedals[0]["pedal"], "brake");
+    assert_eq!(pedals[1]["pedal"], "clutch");
+    for hold in pedals {
+        let commanded = hold["commanded"].as_f64().expect("commanded");
+        let mean = hold["mean_travel"].as_f64().expect("mean");
+        assert!((mean - commanded).abs() < 0.08, "{hold}");
+        assert!(
+            hold["max_contact_force_n"].as_f64().expect("force") > 5.0,
+            "{hold}"
+        );
+    }
+    for (args, expected) in [
+        (
+            vec!["--pedal", "gas=1"],
+            "--pedal gas=1: unknown pedal `gas`, expected accelerator, brake or clutch",
+        ),
+        (
+            vec!["--pedal", "brake=1.5"],
+            "--pedal brake=1.5: the travel must be a fraction of full travel from 0 to 1",
+        ),
+        (
+            vec!["--pedal", "brake=0.5", "--pedal", "accelerator=0.2"],
+            "the right foot cannot hold both the brake and the accelerator",
+        ),
+    ] {
+        let mut all = vec![
+            "sim",
+            "scenarios/cockpit/compact_car.toml",
+            "--seconds",
+            "1",
+        ];
+        all.extend(args);
+        let refused = chauffeur(&all);
+        assert_eq!(refused.status.code(), Some(1));
+        assert!(refused.stdout.is_empty());
+        assert!(
+            text(&refused.stderr).contains(expected),
+            "{}",
+            text(&refused.stderr)
+        );
+    }
+}

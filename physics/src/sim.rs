@@ -43,6 +43,25 @@ pub struct SimConfig {
     /// motors, so that each arm is its own 7-DoF multibody (see
     /// [`RobotBody::insert_with_locked`]): about half the cost per step.
     pub lock_torso: bool,
+    /// Pedals the feet press and hold during the run, each to a fraction of its travel (at most
+    /// one per foot: the right one works the accelerator or the brake, the left the clutch).
+    pub pedals: Vec<(PedalKind, f64)>,
+}
+
+/// How a pedal held by a foot during a run went (measured after the first second, the foot's
+/// approach).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PedalHold {
+    /// Which pedal.
+    pub pedal: PedalKind,
+    /// The commanded travel, a fraction of full travel.
+    pub commanded: f64,
+    /// Mean travel.
+    pub mean_travel: f64,
+    /// Largest |travel − commanded|.
+    pub max_travel_error: f64,
+    /// Largest normal force between the foot and the pad, N.
+    pub max_contact_force_n: f64,
 }
 
 impl Default for SimConfig {
@@ -57,6 +76,7 @@ impl Default for SimConfig {
             disturbance: None,
             solver_iterations: 2,
             lock_torso: true,
+            pedals: Vec::new(),
         }
     }
 }
@@ -89,8 +109,10 @@ pub struct SimSummary {
     pub max_squeeze_force_n: f64,
     /// Grasps that broke.
     pub grasp_slips: Vec<Slip>,
-    /// Largest IK position residual over the run, m.
+    /// Largest IK position residual over the run (hands and feet), m.
     pub max_ik_residual_m: f64,
+    /// The pedals held, in the order of [`SimConfig::pedals`].
+    pub pedals: Vec<PedalHold>,
     /// A hash of every body's state at the end (bit-exact), for determinism checks.
     pub state_hash: u64,
 }
@@ -196,6 +218,18 @@ const FOOT_BALL: [f64; 3] = [0.06, -0.01, 0.002];
 fn foot_ball(side: &str) -> NaVector<f64> {
     let [x, y, z] = FOOT_BALL;
     NaVector::new(x, if side == "left" { -y } else { y }, z)
+}
+
+/// How long a foot is given to reach and press its pedal before a run measures the hold, s.
+const PEDAL_SETTLE_S: f64 = 1.0;
+
+/// A pedal's name as the command line spells it.
+pub fn pedal_name(kind: PedalKind) -> &'static str {
+    match kind {
+        PedalKind::Accelerator => "accelerator",
+        PedalKind::Brake => "brake",
+        PedalKind::Clutch => "clutch",
+    }
 }
 
 /// Which foot works a pedal: the right one the accelerator and the brake, the left the clutch.
@@ -704,6 +738,34 @@ pub fn run_wheel_sim(
 ) -> Result<SimSummary, SimError> {
     let dt = 0.001;
     let mut sim = WheelSim::new(cockpit, robot, kinematics, config)?;
+    for (i, (kind, _)) in config.pedals.iter().enumerate() {
+        if let Some((other, _)) = config.pedals[..i]
+            .iter()
+            .find(|(k, _)| foot_for(*k) == foot_for(*kind))
+        {
+            return Err(error(format!(
+                "the {} foot cannot hold both the {} and the {}",
+                foot_for(*kind),
+                pedal_name(*other),
+                pedal_name(*kind)
+            )));
+        }
+    }
+    for &(kind, travel) in &config.pedals {
+        sim.command_pedal(kind, travel);
+    }
+    let mut holds: Vec<PedalHold> = config
+        .pedals
+        .iter()
+        .map(|&(pedal, commanded)| PedalHold {
+            pedal,
+            commanded,
+            mean_travel: 0.0,
+            max_travel_error: 0.0,
+            max_contact_force_n: 0.0,
+        })
+        .collect();
+    let mut held_steps = 0usize;
     let ik = IkConfig::default();
 
     let steps = (config.seconds / dt).round() as usize;
@@ -790,6 +852,17 @@ pub fn run_wheel_sim(
         }
         // Stability: a NaN or an exploding velocity stops the run, saying when and where.
         sim.check_stable(t + dt)?;
+        if t + dt > PEDAL_SETTLE_S {
+            held_steps += 1;
+            for hold in holds.iter_mut() {
+                let travel = sim.pedal(hold.pedal).travel(&sim.world);
+                hold.mean_travel += travel;
+                hold.max_travel_error = hold.max_travel_error.max((travel - hold.commanded).abs());
+                hold.max_contact_force_n = hold
+                    .max_contact_force_n
+                    .max(sim.pedal_contact_force(hold.pedal));
+            }
+        }
         let commanded = amplitude * (omega * (t + dt)).sin();
         let e = (commanded - sim.wheel.angle_rad()).to_degrees();
         sum_sq += e * e;
@@ -821,6 +894,13 @@ pub fn run_wheel_sim(
         max_squeeze_force_n: max_squeeze,
         grasp_slips: slips,
         max_ik_residual_m: max_residual,
+        pedals: holds
+            .into_iter()
+            .map(|mut hold| {
+                hold.mean_travel /= held_steps.max(1) as f64;
+                hold
+            })
+            .collect(),
         state_hash: hasher.finish(),
     })
 }
