@@ -579,7 +579,7 @@ fn sim_holds_pedals_with_the_feet_and_refuses_bad_holds() {
     for hold in pedals {
         let commanded = hold["commanded"].as_f64().expect("commanded");
         let mean = hold["mean_travel"].as_f64().expect("mean");
-        assert!((mean - commanded).abs() < 0.08, "{hold}");
+        assert!((mean - commanded).abs() < 0.02, "{hold}");
         assert!(
             hold["max_contact_force_n"].as_f64().expect("force") > 5.0,
             "{hold}"

@@ -200,6 +200,8 @@ struct Foot {
     travel: f64,
     /// The pad angle the foot's last target was turned to, rad.
     angle: f64,
+    /// How far past the commanded angle the foot is sent to hold it there (integrated), rad.
+    bias: f64,
     /// On its pad and pressing (set once the foot hovers over the pad, cleared when it is sent
     /// to rest or to another pedal).
     pressing: bool,
@@ -270,6 +272,8 @@ fn sole_target(pedal: &Pedal, side: &str, phi: f64, offset: f64) -> Isometry3<f6
 /// on the pad and does not slide off its edge, yet can push as hard as the pedal needs (the
 /// motors' force grows with how far the foot is behind its target).
 const PRESS_LEAD_RAD: f64 = 0.1;
+/// How much of the pedal's shortfall is added to its foot's bias per control period.
+const PRESS_INTEGRAL: f64 = 0.2;
 /// How much further a pressing foot's target turns per control period, rad.
 const PRESS_STEP_RAD: f64 = 0.03;
 /// How fast a foot's target moves, m/s, along a straight path (joint-by-joint velocity limits
@@ -403,6 +407,7 @@ impl WheelSim {
                 pedal,
                 travel: 0.0,
                 angle: 0.0,
+                bias: 0.0,
                 pressing: false,
                 links,
             });
@@ -577,15 +582,27 @@ impl WheelSim {
                 }
             }
             let goal = if foot.pressing {
-                let goal = foot.travel * pedal.params().travel_rad;
+                let travel_rad = pedal.params().travel_rad;
+                let goal = foot.travel * travel_rad;
+                // What the pedal still lacks is integrated into how far past the goal the foot
+                // is sent (the foot gives a little under the pedal's spring); not against the
+                // end stop, which would wind it up.
+                if goal < travel_rad * 0.98 {
+                    foot.bias = (foot.bias + PRESS_INTEGRAL * (goal - now))
+                        .clamp(-PRESS_LEAD_RAD, PRESS_LEAD_RAD);
+                } else {
+                    foot.bias = 0.0;
+                }
                 // Ahead of the pad by up to PRESS_LEAD_RAD, turning PRESS_STEP_RAD further per
                 // period while the pad lags: a stalled pad is pushed harder, never far past it.
-                foot.angle = goal
+                foot.angle = (goal + foot.bias)
                     .min(foot.angle.max(now) + PRESS_STEP_RAD)
-                    .min(now + PRESS_LEAD_RAD);
+                    .min(now + PRESS_LEAD_RAD)
+                    .max(0.0);
                 sole_target(pedal, foot.side, foot.angle, -PRESS_DEPTH_M)
             } else {
                 foot.angle = 0.0;
+                foot.bias = 0.0;
                 hover
             };
             // Straight toward the goal, at the foot's speed.
@@ -642,6 +659,37 @@ impl WheelSim {
             }
         }
         impulse.length() as f64 / dt
+    }
+
+    /// The torque the robot's contact puts on a pedal about its pivot over the last step,
+    /// N·m, positive pressing: from every contact point's normal force and its place on the pad.
+    pub fn pedal_contact_torque(&self, kind: PedalKind) -> f64 {
+        let pedal = &self.pedals[kind as usize];
+        let pad = pedal.body();
+        let [x, y, z] = pedal.params().pivot_m;
+        let pivot = Vector::new(x as Real, y as Real, z as Real);
+        let dt = self.world.integration_parameters.dt;
+        let mut torque = 0.0;
+        for &collider in self.world.bodies[pad].colliders() {
+            for pair in self.world.narrow_phase.contact_pairs_with(collider) {
+                // The normal points from the first collider to the second; the force on the
+                // second is along it.
+                let sign = if pair.collider2 == collider {
+                    1.0
+                } else {
+                    -1.0
+                };
+                let first = self.world.colliders[pair.collider1].position();
+                for manifold in pair.manifolds() {
+                    for point in &manifold.points {
+                        let at = first.transform_point(point.local_p1);
+                        let force = manifold.data.normal * (sign * point.data.impulse / dt);
+                        torque += (at - pivot).cross(force).dot(Vector::NEG_Y) as f64;
+                    }
+                }
+            }
+        }
+        torque
     }
 }
 

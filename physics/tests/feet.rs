@@ -65,19 +65,17 @@ fn the_right_foot_presses_the_brake_by_contact_and_it_springs_back() {
             (got - target).abs() < 0.08,
             "brake at {got}, commanded {target}"
         );
-        // The pedal is held only by the foot's contact: normal force × arm = the spring's
-        // torque less the arm's weight (the pad is square to the arm).
-        let force = sim.pedal_contact_force(PedalKind::Brake);
-        let arm = sim.pedal(PedalKind::Brake).params().arm_length_m;
+        // The pedal is held only by the foot's contact: the contact points' torque about the
+        // pivot is the spring's less the arm's weight.
+        let torque = sim.pedal_contact_torque(PedalKind::Brake);
         let held = held_torque(&sim, PedalKind::Brake);
-        eprintln!(
-            "target {target}: travel {got:.3}, force {force:.2} N, torque {:.3} vs held {held:.3}",
-            force * arm
-        );
+        let force = sim.pedal_contact_force(PedalKind::Brake);
+        println!("target {target}: travel {got:.3}, contact {force:.2} N, torque {torque:.3} against {held:.3} N·m held");
         assert!(
-            (force * arm - held).abs() < 0.1 * held,
-            "contact {force:.2} N × {arm} m against {held:.3} N·m held"
+            (torque - held).abs() < 0.05 * held,
+            "contact torque {torque:.3} N·m against {held:.3} N·m held"
         );
+        assert!(force > 0.0);
         // The right foot left the accelerator to do it.
         assert!(travel(&sim, PedalKind::Accelerator) < 1e-3);
     }
@@ -96,7 +94,7 @@ fn the_right_foot_works_the_accelerator_and_the_left_the_clutch_past_its_bite() 
     assert!(residual < 1e-3, "foot IK residual {residual} m");
     let accelerator = travel(&sim, PedalKind::Accelerator);
     assert!(
-        (accelerator - 0.5).abs() < 0.08,
+        (accelerator - 0.5).abs() < 0.02,
         "accelerator at {accelerator}"
     );
     let clutch = sim.pedal(PedalKind::Clutch);
@@ -108,5 +106,5 @@ fn the_right_foot_works_the_accelerator_and_the_left_the_clutch_past_its_bite() 
     sim.command_pedal(PedalKind::Clutch, 0.0);
     run(&mut sim, 1500);
     assert!(sim.pedal(PedalKind::Clutch).engagement(&sim.world) > 0.95);
-    assert!((travel(&sim, PedalKind::Accelerator) - 0.5).abs() < 0.08);
+    assert!((travel(&sim, PedalKind::Accelerator) - 0.5).abs() < 0.02);
 }
