@@ -58,8 +58,10 @@ type Tweak = fn(&mut WheelSim);
 
 fn step(c: &mut Criterion) {
     println!();
-    println!("step: µs per 1 kHz step, mean of 2,000 steps after 200 to settle (legs awake),");
-    println!("then of 2,000 more after 3 s (idle legs asleep)");
+    println!("step: µs per 1 kHz step, mean of 2,000 steps: once the idle legs fell asleep");
+    println!(
+        "(after 3 s; Rapier puts them to sleep within 1 s), and with sleeping off (legs awake)"
+    );
     let driven = SimConfig {
         lock_torso: false,
         ..SimConfig::default()
@@ -69,7 +71,7 @@ fn step(c: &mut Criterion) {
         lock_torso,
         ..SimConfig::default()
     };
-    let settings: [(&str, SimConfig, Option<Tweak>); 13] = [
+    let settings: [(&str, SimConfig, Option<Tweak>); 11] = [
         ("torso driven, 4 iterations", iterations(4, false), None),
         ("torso driven, 2 iterations", driven.clone(), None),
         ("torso driven, 1 iteration", iterations(1, false), None),
@@ -80,21 +82,11 @@ fn step(c: &mut Criterion) {
             None,
         ),
         ("torso locked, 1 iteration", iterations(1, true), None),
-        (
-            "default, sleeping off",
-            SimConfig::default(),
-            Some(no_sleeping),
-        ),
         ("default, CCD off", SimConfig::default(), Some(no_ccd)),
         (
             "default, no collision groups",
             SimConfig::default(),
             Some(no_collision_groups),
-        ),
-        (
-            "1 iteration, sleeping off",
-            iterations(1, true),
-            Some(no_sleeping),
         ),
         ("1 iteration, CCD off", iterations(1, true), Some(no_ccd)),
         (
@@ -108,17 +100,24 @@ fn step(c: &mut Criterion) {
             Some(braking),
         ),
     ];
-    println!("  {:<38} {:>7} {:>7}", "setting", "awake", "asleep");
+    println!(
+        "  {:<38} {:>11} {:>10}",
+        "setting", "legs asleep", "legs awake"
+    );
     for (name, config, tweak) in settings {
-        let mut sim = world(&config);
-        if let Some(tweak) = tweak {
-            tweak(&mut sim);
+        let mut figures = Vec::new();
+        for sleeping in [true, false] {
+            let mut sim = world(&config);
+            if let Some(tweak) = tweak {
+                tweak(&mut sim);
+            }
+            if !sleeping {
+                no_sleeping(&mut sim);
+            }
+            per_step(&mut sim, 3000);
+            figures.push(per_step(&mut sim, 2000));
         }
-        per_step(&mut sim, 200);
-        let awake = per_step(&mut sim, 2000);
-        per_step(&mut sim, 1000);
-        let asleep = per_step(&mut sim, 2000);
-        println!("  {name:<38} {awake:>7.1} {asleep:>7.1}");
+        println!("  {name:<38} {:>11.1} {:>10.1}", figures[0], figures[1]);
     }
     let mut sim = world(&SimConfig::default());
     no_sleeping(&mut sim);
