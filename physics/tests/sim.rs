@@ -170,3 +170,37 @@ fn a_robot_without_a_limb_the_cockpit_needs_is_an_error_naming_it() {
             .to_string();
     assert_eq!(error, "no link `left_sole_link` in the robot");
 }
+
+#[test]
+fn feet_holding_pedals_on_a_rough_road_are_deterministic_and_hold() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let cockpit = load_cockpit(&root.join("scenarios/cockpit/compact_car.toml")).unwrap();
+    let (robot, kinematics) = load_kinematics(&root.join("scenarios/robot/reemc.urdf")).unwrap();
+    let run = || {
+        let disturbance = chauffeur_physics::disturbance::load_disturbance(
+            &root.join("scenarios/disturbances/road_class_c.toml"),
+            5,
+            0.001,
+        )
+        .unwrap();
+        let config = SimConfig {
+            seconds: 2.5,
+            disturbance: Some(disturbance),
+            pedals: vec![
+                (chauffeur_physics::cockpit::PedalKind::Brake, 0.4),
+                (chauffeur_physics::cockpit::PedalKind::Clutch, 0.6),
+            ],
+            ..SimConfig::default()
+        };
+        run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap()
+    };
+    let (a, b) = (run(), run());
+    assert_eq!(a.state_hash, b.state_hash);
+    assert_eq!(a.pedals, b.pedals);
+    for hold in &a.pedals {
+        assert!(
+            (hold.mean_travel - hold.commanded).abs() < 0.02 && hold.max_travel_error < 0.05,
+            "{hold:?}"
+        );
+    }
+}
