@@ -6,7 +6,7 @@ use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_physics::cockpit::PedalKind;
 use chauffeur_physics::disturbance::load_disturbance;
 use chauffeur_physics::robot::load_kinematics;
-use chauffeur_physics::sim::{pedal_name, run_wheel_sim, SimConfig};
+use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -25,16 +25,15 @@ fn parse_pedal(arg: &str) -> Result<(PedalKind, f64), Failure> {
             "--pedal {arg}: expected PEDAL=TRAVEL, e.g. --pedal brake=0.5"
         ))
     })?;
-    let kind = match name.trim() {
-        "accelerator" => PedalKind::Accelerator,
-        "brake" => PedalKind::Brake,
-        "clutch" => PedalKind::Clutch,
-        other => {
-            return Err(Failure::Message(format!(
-                "--pedal {arg}: unknown pedal `{other}`, expected accelerator, brake or clutch"
-            )))
-        }
-    };
+    let name = name.trim();
+    let kind = PedalKind::ALL
+        .into_iter()
+        .find(|kind| kind.name() == name)
+        .ok_or_else(|| {
+            Failure::Message(format!(
+                "--pedal {arg}: unknown pedal `{name}`, expected accelerator, brake or clutch"
+            ))
+        })?;
     match travel.trim().parse::<f64>() {
         Ok(t) if (0.0..=1.0).contains(&t) => Ok((kind, t)),
         _ => Err(Failure::Message(format!(
@@ -119,7 +118,7 @@ pub fn run(
             .map(|h| {
                 format!(
                     "{{\"pedal\":\"{}\",\"commanded\":{},\"mean_travel\":{:.4},\"max_travel_error\":{:.4},\"max_contact_force_n\":{:.2}}}",
-                    pedal_name(h.pedal),
+                    h.pedal.name(),
                     h.commanded,
                     h.mean_travel,
                     h.max_travel_error,

@@ -194,19 +194,11 @@ pub fn parse_disturbance(
     seed: u64,
     dt: f64,
 ) -> Result<Disturbance, DisturbanceError> {
-    let error_at = |offset: usize, message: String| {
-        let before = &text[..offset.min(text.len())];
-        let line = before.matches('\n').count() + 1;
-        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        DisturbanceError {
-            message: format!("{path}:{line}:{col}: error: {message}"),
-        }
+    let error_at = |offset: usize, message: String| DisturbanceError {
+        message: crate::location::located(path, text, offset, &message),
     };
-    let raw: RawFile = toml::from_str(text).map_err(|e| {
-        error_at(
-            e.span().map_or(0, |s| s.start),
-            e.message().trim().replace('\n', " "),
-        )
+    let raw: RawFile = toml::from_str(text).map_err(|e| DisturbanceError {
+        message: crate::location::toml_error(path, text, &e),
     })?;
     let duration = *raw.duration_s.get_ref();
     if !(duration.is_finite() && duration > 0.0 && duration <= 3600.0) {

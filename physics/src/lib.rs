@@ -17,5 +17,6 @@
 pub mod characterize;
 pub mod cockpit;
 pub mod disturbance;
+mod location;
 pub mod robot;
 pub mod sim;

@@ -177,7 +177,7 @@ pub struct WheelSim {
     hands: Vec<Hand>,
     posture: HashMap<String, f64>,
     pelvis_iso: Isometry3<f64>,
-    /// The accelerator, brake and clutch, in that order.
+    /// The pedals, in [`PedalKind::ALL`] order.
     pedals: Vec<Pedal>,
     /// The gear lever.
     pub lever: GearLever,
@@ -222,17 +222,29 @@ fn foot_ball(side: &str) -> NaVector<f64> {
     NaVector::new(x, if side == "left" { -y } else { y }, z)
 }
 
+/// Moves a limb's joint targets `q` toward an IK solution, each by at most its velocity limit
+/// over `period_s`, and records them in `targets`; whether any moved.
+fn step_toward(
+    body: &RobotBody,
+    chain: &Chain,
+    q: &mut [f64],
+    solution: &[f64],
+    period_s: f64,
+    targets: &mut HashMap<String, f64>,
+) -> bool {
+    let mut moved = false;
+    for (i, name) in chain.joint_names().iter().enumerate() {
+        let limit = body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period_s;
+        let next = q[i] + (solution[i] - q[i]).clamp(-limit, limit);
+        moved |= (next - q[i]).abs() > 1e-9;
+        q[i] = next;
+        targets.insert(name.clone(), next);
+    }
+    moved
+}
+
 /// How long a foot is given to reach and press its pedal before a run measures the hold, s.
 const PEDAL_SETTLE_S: f64 = 1.0;
-
-/// A pedal's name as the command line spells it.
-pub fn pedal_name(kind: PedalKind) -> &'static str {
-    match kind {
-        PedalKind::Accelerator => "accelerator",
-        PedalKind::Brake => "brake",
-        PedalKind::Clutch => "clutch",
-    }
-}
 
 /// Which foot works a pedal: the right one the accelerator and the brake, the left the clutch.
 fn foot_for(kind: PedalKind) -> &'static str {
@@ -302,9 +314,9 @@ impl WheelSim {
         world.integration_parameters.dt = dt as Real;
         let car = world.insert_body(RigidBodyBuilder::fixed());
         let wheel = Wheel::insert(&mut world, car, cockpit.wheel.clone());
-        let pedals: Vec<Pedal> = [&cockpit.accelerator, &cockpit.brake, &cockpit.clutch]
+        let pedals: Vec<Pedal> = PedalKind::ALL
             .into_iter()
-            .map(|params| Pedal::insert(&mut world, car, params.clone()))
+            .map(|kind| Pedal::insert(&mut world, car, cockpit.pedal(kind).clone()))
             .collect();
         let lever = GearLever::insert(&mut world, car, cockpit.gear_lever.clone());
         let stalk = Stalk::insert(&mut world, car, cockpit.stalk.clone());
@@ -376,7 +388,10 @@ impl WheelSim {
             ..IkConfig::default()
         };
         let mut feet = Vec::new();
-        for (side, pedal) in [("right", 0usize), ("left", 2usize)] {
+        for (side, pedal) in [
+            ("right", PedalKind::Accelerator as usize),
+            ("left", PedalKind::Clutch as usize),
+        ] {
             let chain = kinematics
                 .chain(&format!("leg_{side}_1_joint"), &format!("{side}_sole_link"))
                 .map_err(error)?;
@@ -493,11 +508,14 @@ impl WheelSim {
         if let Some(link) = self.body.link_name(handle) {
             return link.to_string();
         }
+        if let Some(kind) = PedalKind::ALL
+            .into_iter()
+            .find(|&kind| self.pedal(kind).body() == handle)
+        {
+            return format!("{} pedal", kind.name());
+        }
         let mechanisms = [
             (self.wheel.body(), "steering wheel"),
-            (self.pedals[0].body(), "accelerator pedal"),
-            (self.pedals[1].body(), "brake pedal"),
-            (self.pedals[2].body(), "clutch pedal"),
             (self.lever.body(), "gear lever"),
             (self.stalk.body(), "turn-signal stalk"),
             (self.handbrake.body(), "handbrake"),
@@ -559,17 +577,10 @@ impl WheelSim {
             let pedal = &self.pedals[foot.pedal];
             let hover = sole_target(pedal, foot.side, 0.0, FOOT_REST_GAP_M);
             // Where the sole is sent now (the last targets' forward kinematics).
-            let mut q = self.posture.clone();
-            for (name, value) in foot.chain.joint_names().iter().zip(&foot.q) {
-                q.insert(name.clone(), *value);
-            }
-            let Some(sole) = self
-                .kinematics
-                .pose(&q, &format!("{}_sole_link", foot.side))
-                .map(|pose| self.pelvis_iso * pose)
-            else {
-                continue;
-            };
+            let sole = self.pelvis_iso
+                * foot
+                    .chain
+                    .tip_pose(&self.kinematics, &self.posture, &foot.q);
             // A foot arriving from another pedal first hovers over this one's pad (off the hover
             // point only along the pad's normal, the direction of pressing), then presses.
             let now = pedal.angle_rad(&self.world);
@@ -625,14 +636,14 @@ impl WheelSim {
                 Err(unreachable) => unreachable.best,
             };
             worst = worst.max(solution.residual_m);
-            let mut moved = false;
-            for (i, name) in foot.chain.joint_names().iter().enumerate() {
-                let limit = self.body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period_s;
-                let next = foot.q[i] + (solution.q[i] - foot.q[i]).clamp(-limit, limit);
-                moved |= (next - foot.q[i]).abs() > 1e-9;
-                foot.q[i] = next;
-                targets.insert(name.clone(), next);
-            }
+            let moved = step_toward(
+                &self.body,
+                &foot.chain,
+                &mut foot.q,
+                &solution.q,
+                period_s,
+                &mut targets,
+            );
             if moved {
                 for &link in &foot.links {
                     self.world.bodies[link].wake_up(true);
@@ -794,8 +805,8 @@ pub fn run_wheel_sim(
             return Err(error(format!(
                 "the {} foot cannot hold both the {} and the {}",
                 foot_for(*kind),
-                pedal_name(*other),
-                pedal_name(*kind)
+                other.name(),
+                kind.name()
             )));
         }
     }
@@ -844,14 +855,14 @@ pub fn run_wheel_sim(
                         Err(unreachable) => unreachable.best,
                     };
                 max_residual = max_residual.max(solution.residual_m);
-                // Respect the joints' velocity limits: a target moves at most that far per period.
-                let period = control_every as f64 * dt;
-                for (i, name) in hand.chain.joint_names().iter().enumerate() {
-                    let limit = sim.body.joint(name).map_or(1.0, |j| j.velocity_rad_s) * period;
-                    let next = hand.q[i] + (solution.q[i] - hand.q[i]).clamp(-limit, limit);
-                    hand.q[i] = next;
-                    targets.insert(name.clone(), next);
-                }
+                step_toward(
+                    &sim.body,
+                    &hand.chain,
+                    &mut hand.q,
+                    &solution.q,
+                    control_every as f64 * dt,
+                    &mut targets,
+                );
             }
             sim.body
                 .set_targets(&mut sim.world, &targets, DEFAULT_STIFFNESS, DEFAULT_DAMPING);

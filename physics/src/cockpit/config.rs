@@ -44,6 +44,17 @@ pub struct CockpitConfig {
     pub handbrake: HandbrakeParams,
 }
 
+impl CockpitConfig {
+    /// A pedal's parameters.
+    pub fn pedal(&self, kind: PedalKind) -> &PedalParams {
+        match kind {
+            PedalKind::Accelerator => &self.accelerator,
+            PedalKind::Brake => &self.brake,
+            PedalKind::Clutch => &self.clutch,
+        }
+    }
+}
+
 /// A cockpit file that cannot be used: `file:line:col: error: message`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ConfigError {
@@ -81,14 +92,6 @@ struct RawPedals {
     accelerator: Spanned<Fields>,
     brake: Spanned<Fields>,
     clutch: Spanned<Fields>,
-}
-
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
 }
 
 /// What a number must be.
@@ -224,15 +227,11 @@ fn pedal(section: &Section<'_>, kind: PedalKind) -> Result<PedalParams, ConfigEr
 /// Parses and checks a cockpit file's text; `path` is only used in messages.
 pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigError> {
     use Rule::*;
-    let error_at = |offset: usize, message: String| {
-        let (line, col) = line_col(text, offset);
-        ConfigError {
-            message: format!("{path}:{line}:{col}: error: {message}"),
-        }
+    let error_at = |offset: usize, message: String| ConfigError {
+        message: crate::location::located(path, text, offset, &message),
     };
-    let raw: RawFile = toml::from_str(text).map_err(|e| {
-        let offset = e.span().map_or(0, |s| s.start);
-        error_at(offset, e.message().trim().replace('\n', " "))
+    let raw: RawFile = toml::from_str(text).map_err(|e| ConfigError {
+        message: crate::location::toml_error(path, text, &e),
     })?;
     let section = |name: &'static str, fields| Section {
         name,

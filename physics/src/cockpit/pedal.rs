@@ -17,6 +17,20 @@ pub enum PedalKind {
     Clutch,
 }
 
+impl PedalKind {
+    /// Every pedal, in the order the cockpit keeps them (`kind as usize` indexes it).
+    pub const ALL: [PedalKind; 3] = [PedalKind::Accelerator, PedalKind::Brake, PedalKind::Clutch];
+
+    /// The pedal's name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PedalKind::Accelerator => "accelerator",
+            PedalKind::Brake => "brake",
+            PedalKind::Clutch => "clutch",
+        }
+    }
+}
+
 /// Design parameters of a pedal, SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PedalParams {

@@ -42,6 +42,58 @@ impl Chain {
     pub fn limits(&self) -> &[(f64, f64)] {
         &self.limits
     }
+
+    /// The tip link's pose in the root frame with the chain's joints at `q` (in chain order)
+    /// and every other joint at its value in `others`.
+    pub fn tip_pose(
+        &self,
+        kinematics: &Kinematics,
+        others: &HashMap<String, f64>,
+        q: &[f64],
+    ) -> Isometry3<f64> {
+        let mut frames = vec![Isometry3::identity(); self.len()];
+        self.walk(
+            kinematics,
+            &self.base_pose(kinematics, others),
+            q,
+            &mut frames,
+        )
+    }
+
+    /// The pose of the link the chain hangs from (which does not move with the chain).
+    fn base_pose(&self, kinematics: &Kinematics, others: &HashMap<String, f64>) -> Isometry3<f64> {
+        match self.path.first() {
+            Some(&first) => kinematics.poses(others)[kinematics.joints()[first].parent],
+            None => Isometry3::identity(),
+        }
+    }
+
+    /// Walks the chain from its base at joint values `q`: each revolute joint's child frame goes
+    /// into `frames`, the tip's pose is returned. The same products in the same order as
+    /// [`Kinematics::poses`], so the results are bit-identical to the whole tree's.
+    fn walk(
+        &self,
+        kinematics: &Kinematics,
+        base: &Isometry3<f64>,
+        q: &[f64],
+        frames: &mut [Isometry3<f64>],
+    ) -> Isometry3<f64> {
+        let mut frame = *base;
+        let mut col = 0;
+        for &idx in &self.path {
+            let joint = &kinematics.joints()[idx];
+            frame *= joint.origin;
+            if matches!(joint.kind, JointKind::Revolute { .. }) {
+                frame *= Isometry3::from_parts(
+                    rapier3d::na::Translation3::identity(),
+                    rapier3d::na::UnitQuaternion::from_axis_angle(&joint.axis, q[col]),
+                );
+                frames[col] = frame;
+                col += 1;
+            }
+        }
+        frame
+    }
 }
 
 impl Kinematics {
@@ -167,7 +219,9 @@ pub fn solve(
     warm: &[f64],
     config: &IkConfig,
 ) -> Result<IkSolution, Unreachable> {
-    match solve_from(kinematics, chain, others, target, warm, config) {
+    // The chain's base does not move with the chain: placed once for both attempts.
+    let base = chain.base_pose(kinematics, others);
+    match solve_from(kinematics, chain, &base, target, warm, config) {
         Ok(solution) => Ok(solution),
         Err(first) => {
             let middle: Vec<f64> = chain
@@ -175,7 +229,7 @@ pub fn solve(
                 .iter()
                 .map(|&(lo, hi)| 0.5 * (lo + hi))
                 .collect();
-            match solve_from(kinematics, chain, others, target, &middle, config) {
+            match solve_from(kinematics, chain, &base, target, &middle, config) {
                 Ok(mut solution) => {
                     solution.iterations += first.best.iterations.max(config.max_iters);
                     Ok(solution)
@@ -190,7 +244,7 @@ pub fn solve(
 fn solve_from(
     kinematics: &Kinematics,
     chain: &Chain,
-    others: &HashMap<String, f64>,
+    base: &Isometry3<f64>,
     target: &Isometry3<f64>,
     warm: &[f64],
     config: &IkConfig,
@@ -207,13 +261,7 @@ fn solve_from(
     } else {
         3
     };
-    // The chain's base does not move with the chain: placed once, then each iteration walks
-    // only the chain (the same products in the same order as the whole tree's kinematics).
-    let base = match chain.path.first() {
-        Some(&first) => kinematics.poses(others)[kinematics.joints()[first].parent],
-        None => Isometry3::identity(),
-    };
-    // Each chain joint's child frame, then the tool's.
+    // Each chain joint's child frame, filled by every iteration's walk.
     let mut frames: Vec<Isometry3<f64>> = vec![Isometry3::identity(); n];
     let mut best = IkSolution {
         q: q.clone(),
@@ -222,21 +270,7 @@ fn solve_from(
         iterations: 0,
     };
     for iteration in 0..=config.max_iters {
-        let mut frame = base;
-        let mut col = 0;
-        for &idx in &chain.path {
-            let joint = &kinematics.joints()[idx];
-            frame *= joint.origin;
-            if matches!(joint.kind, JointKind::Revolute { .. }) {
-                frame *= Isometry3::from_parts(
-                    rapier3d::na::Translation3::identity(),
-                    rapier3d::na::UnitQuaternion::from_axis_angle(&joint.axis, q[col]),
-                );
-                frames[col] = frame;
-                col += 1;
-            }
-        }
-        let tool = frame;
+        let tool = chain.walk(kinematics, base, &q, &mut frames);
         let position_error: Vector3<f64> = target.translation.vector - tool.translation.vector;
         let rotation_error: Vector3<f64> =
             (target.rotation * tool.rotation.inverse()).scaled_axis();

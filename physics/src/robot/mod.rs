@@ -22,12 +22,8 @@ pub fn load_kinematics(path: &std::path::Path) -> Result<(urdf_rs::Robot, Kinema
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{shown}: error: cannot read the URDF: {e}"))?;
-    let at = |offset: usize, message: &str| {
-        let before = &text[..offset.min(text.len())];
-        let line = before.matches('\n').count() + 1;
-        let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        format!("{shown}:{line}:{col}: error: {message}")
-    };
+    let at =
+        |offset: usize, message: &str| crate::location::located(&shown, &text, offset, message);
     // Well-formedness first: quick-xml says where it stopped.
     let mut reader = quick_xml::Reader::from_str(&text);
     loop {
