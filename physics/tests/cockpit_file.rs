@@ -46,7 +46,7 @@ fn bad_files_name_the_position_and_the_field() {
         (good.replace("progressive_nm_per_rad3 = 300.0", ""), "car.toml:42:1: error: [pedals.brake] has no `progressive_nm_per_rad3`; it is required"),
         (good.replace("pivot_m = [0.35, -0.25, -0.15]", "pivot_m = [0.35, -0.25]"), "car.toml:68:11: error: `gear_lever.pivot_m` must be a point [x, y, z] of three finite numbers, m"),
         (good.replace("tooth_rad = 0.05", "tooth_rad = 0.9"), "car.toml:88:13: error: `handbrake.tooth_rad` is 0.9, expected less than `handbrake.travel_rad` (0.7)"),
-        (good.replace("[stalk]", "[stalks]"), "car.toml:"),
+        (good.replace("[stalk]", "[stalks]"), "car.toml:78:2: error: unknown field `stalks`, expected one of"),
         (good.replace("rim_tube_radius_m = 0.015", "rim_tube_radius_m = 0.3"), "car.toml:14:21: error: `wheel.rim_tube_radius_m` is 0.3, expected less than `wheel.rim_radius_m` (0.185)"),
     ];
     for (text, expected) in cases {
