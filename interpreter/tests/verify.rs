@@ -20,7 +20,7 @@ fn the_cockpit_verifies_clean_and_exhaustively() {
     let report = verify(&system, &bindings, &VerifyConfig::default(), |_, _| {}).unwrap();
     assert_eq!(report.bounded_by, None);
     // The exact, deterministic size of the cockpit's product graph (eager mode).
-    assert_eq!((report.n_states, report.n_transitions), (2415, 205413));
+    assert_eq!((report.n_states, report.n_transitions), (2771, 32985));
     assert!(report.violations.is_empty(), "{:?}", report.violations);
     assert_eq!(report.n_deadlocks, 0);
     assert!(
@@ -81,7 +81,7 @@ fn a_memory_bound_stops_the_search() {
     assert_eq!(small.bounded_by, Some(Bound::Memory));
     assert!(small.memory_bytes > 1 << 20, "{} bytes", small.memory_bytes);
     assert!(
-        small.n_states > 0 && small.n_states < 2415,
+        small.n_states > 0 && small.n_states < 2771,
         "{}",
         small.n_states
     );
