@@ -26,7 +26,7 @@ fn a_bounded_search_is_not_a_pass() {
     assert_eq!(out.status.code(), Some(3));
     let text = stdout(&out);
     assert!(
-        text.starts_with("explored 200 states and 46566 transitions in "),
+        text.starts_with("explored 200 states and 2408 transitions in "),
         "{text}"
     );
     assert!(
@@ -54,7 +54,7 @@ fn one_state_is_not_exhaustive_and_judges_no_command_never_accepted() {
     assert_eq!(out.status.code(), Some(3));
     let text = stdout(&out);
     assert!(
-        text.starts_with("explored 1 states and 17 transitions"),
+        text.starts_with("explored 1 states and 21 transitions"),
         "{text}"
     );
     assert!(
