@@ -415,11 +415,13 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
             .collect()
     };
     // With bindings: the ticks of the reaction and what the model says of them.
-    let mut refereed = |reaction: &SystemReaction| -> Result<Option<(Vec<_>, Vec<_>)>, Failure> {
+    let mut refereed = |task: Option<&str>,
+                        reaction: &SystemReaction|
+     -> Result<Option<(Vec<_>, Vec<_>)>, Failure> {
         let Some(referee) = referee.as_mut() else {
             return Ok(None);
         };
-        Ok(Some(referee.apply(reaction.emitted())))
+        Ok(Some(referee.apply(task, reaction.emitted())))
     };
     let mut answer = |command: &str| -> Result<(), Failure> {
         let reaction = generator
@@ -429,7 +431,7 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
         match reaction.reason() {
             None => {
                 let emitted = names(&reaction);
-                let judged = refereed(&reaction)?;
+                let judged = refereed(Some(command), &reaction)?;
                 output::record(
                     &mut out,
                     &Accepted {
@@ -476,7 +478,7 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
         .check_all_used(settings.choices.len())
         .map_err(|e| on_command("(end of input)", e))?;
     let emitted = names(&ending);
-    let judged = refereed(&ending)?;
+    let judged = refereed(None, &ending)?;
     output::record(
         &mut out,
         &End {

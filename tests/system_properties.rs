@@ -61,7 +61,7 @@ fn check_stream(
             .map_err(|e| TestCaseError::fail(e.to_string()))?;
         prop_assert!(reaction.is_accepted());
         let emitted = reaction.emitted();
-        let (ticks, violations) = referee.apply(emitted);
+        let (ticks, violations) = referee.apply(Some(command), emitted);
         prop_assert!(violations.is_empty(), "after {command}: {violations:?}");
         // Ticks: the emitted terminals in order, one action per limb in each, per-limb order kept.
         let flat: Vec<_> = ticks.iter().flat_map(|t| t.terminals.clone()).collect();
@@ -132,7 +132,7 @@ fn a_limb_conflict_in_a_hand_built_sequence_is_caught() {
     let sequence: Vec<_> = ["wheel.PL1", "wheel.PR1", "lever.PLV"]
         .map(|name| system.terminal_named(name).expect("a cockpit terminal"))
         .to_vec();
-    let (ticks, violations) = referee.apply(&sequence);
+    let (ticks, violations) = referee.apply(None, &sequence);
     assert_eq!(
         ticks.len(),
         2,

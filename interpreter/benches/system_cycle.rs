@@ -66,7 +66,7 @@ fn play(
         }
         let begin = timed.then(Instant::now);
         let reaction = generator.react(command).expect("react");
-        let (ticks, violations) = referee.apply(reaction.emitted());
+        let (ticks, violations) = referee.apply(Some(command), reaction.emitted());
         std::hint::black_box((&ticks, &violations));
         if let Some(begin) = begin {
             times.push(begin.elapsed().as_nanos() as u64);

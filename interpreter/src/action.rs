@@ -242,12 +242,16 @@ pub enum Action {
     Stalk(StalkPosition),
     /// Work the handbrake.
     Handbrake(HandbrakeMove),
+    /// Keep the control where it is for the binding's duration (the foot on the brake while
+    /// the car slows, the hand on the stalk while the signal blinks): time passes, nothing
+    /// moves. The limb must hold the control.
+    Hold,
 }
 
 impl Action {
-    /// Whether the action moves its control (rather than grabbing or releasing it).
+    /// Whether the action moves its control (rather than grabbing, releasing or holding it).
     pub fn is_motion(&self) -> bool {
-        !matches!(self, Action::Grab(_) | Action::Release)
+        !matches!(self, Action::Grab(_) | Action::Release | Action::Hold)
     }
 }
 

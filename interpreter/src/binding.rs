@@ -7,7 +7,7 @@
 //! terminal = "wheel.PL1"     # qualified: component.terminal
 //! limb = "left_hand"         # left_hand, right_hand, left_foot, right_foot (not for events)
 //! control = "wheel"          # wheel, accelerator, brake, clutch, gear_lever, stalk, handbrake
-//! action = "grab"            # grab, release, turn, press, lever, stalk, handbrake, event
+//! action = "grab"            # grab, release, hold, turn, press, lever, stalk, handbrake, event
 //! point = "L1"               # grab: the named point...
 //! rim_angle_deg = 150.0      # ...and, on the wheel, where it is on the rim (0 = top, + = left)
 //! duration_s = 0.8           # nominal duration
@@ -32,6 +32,7 @@ use crate::action::{
     StalkPosition,
 };
 use crate::diagnostic::Code;
+use crate::task::{RawTask, TaskIntent};
 use chauffeur_grammar::system::{ComponentId, System, SystemTerminal};
 use chauffeur_grammar::{Diagnostic, Label, SourceFile, Span, TerminalId};
 use serde::Deserialize;
@@ -43,6 +44,8 @@ use toml::Spanned;
 #[derive(Clone, Debug)]
 pub struct BindingSet {
     table: Vec<Vec<Binding>>,
+    /// The declared intents, by planner command; a command not here has the default.
+    tasks: HashMap<String, TaskIntent>,
 }
 
 impl BindingSet {
@@ -50,7 +53,22 @@ impl BindingSet {
     /// component and terminal order): for tests and generated bindings. Files go through
     /// [`load_bindings`], which checks them against the system.
     pub fn from_table(table: Vec<Vec<Binding>>) -> BindingSet {
-        BindingSet { table }
+        BindingSet {
+            table,
+            tasks: HashMap::new(),
+        }
+    }
+
+    /// The same set with a task's intent declared (for tests; files declare them in `[[task]]`).
+    pub fn with_task(mut self, command: &str, intent: TaskIntent) -> BindingSet {
+        self.tasks.insert(command.to_string(), intent);
+        self
+    }
+
+    /// What a planner command intends: its `[[task]]` table, or the default (the wheel kept,
+    /// no lane change, no parking).
+    pub fn task(&self, command: &str) -> TaskIntent {
+        self.tasks.get(command).copied().unwrap_or_default()
     }
 
     /// The binding of a terminal. A terminal of another system (one outside the table) is a
@@ -93,6 +111,8 @@ impl BindingSet {
 struct RawFile {
     #[serde(default)]
     bind: Vec<RawBinding>,
+    #[serde(default)]
+    task: Vec<RawTask>,
 }
 
 #[derive(Deserialize)]
@@ -137,7 +157,7 @@ fn shown(value: f64) -> String {
 
 /// A number field checked where it is read: `accepts` says whether it is in range, `expected`
 /// what the range is (in the message).
-fn number(
+pub(crate) fn number(
     field: &str,
     value: &Spanned<f64>,
     accepts: impl Fn(f64) -> bool,
@@ -229,6 +249,7 @@ fn parse_binding(raw: &RawBinding) -> Result<Binding, Diagnostic> {
         "lever",
         "stalk",
         "handbrake",
+        "hold",
     ];
     if known.contains(&action_name) {
         if action_name != "grab" {
@@ -293,6 +314,7 @@ fn parse_binding(raw: &RawBinding) -> Result<Binding, Diagnostic> {
                 },
             })),
             "release" => Some(Action::Release),
+            "hold" => Some(Action::Hold),
             "event" => None,
             "turn" => {
                 needs(Control::Wheel)?;
@@ -389,7 +411,7 @@ fn parse_binding(raw: &RawBinding) -> Result<Binding, Diagnostic> {
                     Code::BindingSyntax,
                     action_span,
                     format!("unknown action `{other}`"),
-                    "actions are grab, release, turn, press, lever, stalk, handbrake, event",
+                    "actions are grab, release, hold, turn, press, lever, stalk, handbrake, event",
                 ))
             }
         };
@@ -531,6 +553,7 @@ pub fn load_bindings(file: &SourceFile, system: &System) -> Result<BindingSet, V
             );
         }
     }
+    let tasks = load_tasks(&raw.task, system, &mut diagnostics);
     // Without a diagnostic every cell is filled: each terminal was bound (else G041) and its
     // binding parsed (else one of G040, G044–G046).
     let dense: Option<Vec<Vec<Binding>>> = table
@@ -538,7 +561,61 @@ pub fn load_bindings(file: &SourceFile, system: &System) -> Result<BindingSet, V
         .map(|row| row.into_iter().collect())
         .collect();
     match dense {
-        Some(table) if diagnostics.is_empty() => Ok(BindingSet { table }),
+        Some(table) if diagnostics.is_empty() => Ok(BindingSet { table, tasks }),
         _ => Err(diagnostics),
     }
+}
+
+/// Reads the `[[task]]` tables: each names a planner command of the system, once.
+fn load_tasks(
+    raw: &[RawTask],
+    system: &System,
+    diagnostics: &mut Vec<Diagnostic>,
+) -> HashMap<String, TaskIntent> {
+    let planner: Vec<String> = match system.central() {
+        Some(central) => central
+            .commands()
+            .iter()
+            .map(|&c| central.nonterminal_name(c).to_string())
+            .collect(),
+        None => system.command_names().to_vec(),
+    };
+    let mut tasks = HashMap::new();
+    let mut first_span: HashMap<&str, Span> = HashMap::new();
+    for task in raw {
+        let name = task.command.get_ref();
+        if !planner.contains(name) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::UnknownTask,
+                    format!(
+                        "`[[task]]` for `{name}`, which is not a planner command of the system"
+                    ),
+                    Label::new(span(&task.command), "no such command"),
+                )
+                .with_help(format!("the planner commands are {}", planner.join(", "))),
+            );
+            continue;
+        }
+        if let Some(&first) = first_span.get(name.as_str()) {
+            diagnostics.push(
+                Diagnostic::new(
+                    Code::TaskTwice,
+                    format!("`{name}` has two `[[task]]` tables"),
+                    Label::new(span(&task.command), "again here"),
+                )
+                .with_secondary(Label::new(first, "first here"))
+                .with_help("keep one `[[task]]` per command"),
+            );
+            continue;
+        }
+        first_span.insert(name, span(&task.command));
+        match task.parse() {
+            Ok(intent) => {
+                tasks.insert(name.clone(), intent);
+            }
+            Err(diagnostic) => diagnostics.push(diagnostic),
+        }
+    }
+    tasks
 }

@@ -16,6 +16,8 @@ chauffeur_diagnostics::code_table! {
     NumberOutOfRange = "G044", Error, "A number is not finite or is outside its physical range.";
     FieldNotForAction = "G045", Error, "A field is given that the binding's action does not use (`limb` on an event, `rim_angle_deg` on a grab of anything but the wheel).";
     LimbCannotWork = "G046", Error, "A limb is bound to a control it cannot work (feet work the pedals, hands the rest).";
+    UnknownTask = "G047", Error, "A `[[task]]` table names a command that is not a planner command of the system.";
+    TaskTwice = "G048", Error, "A planner command has two `[[task]]` tables.";
 }
 
 #[cfg(test)]

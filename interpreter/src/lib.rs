@@ -4,7 +4,9 @@
 //!   scheduler and the plant share;
 //! - [`binding`]: reading a bindings file into them, every field checked, against a grammar
 //!   system;
-//! - [`diagnostic`]: the codes of what can be wrong in a bindings file (`G040`–`G046`);
+//! - [`task`]: what each planner command intends (where it leaves the wheel, a lane change,
+//!   parking), read from the bindings file's `[[task]]` tables;
+//! - [`diagnostic`]: the codes of what can be wrong in a bindings file (`G040`–`G048`);
 //! - [`load`]: a system with its bindings, in one call, every diagnostic with its file;
 //! - [`schedule`](mod@schedule): packing a reaction's terminals into ticks with synchronized groups
 //!   (docs/design.md §1.3);
@@ -26,6 +28,7 @@ pub mod load;
 pub mod model;
 pub mod referee;
 pub mod schedule;
+pub mod task;
 pub mod verify;
 
 pub use action::{
@@ -37,4 +40,5 @@ pub use load::{bindings_of, load_system, LoadErrors, LoadedSystem};
 pub use model::{CockpitModel, ModelConfig, RimGrip, Violation, ViolationKind};
 pub use referee::Referee;
 pub use schedule::{schedule, SyncGroup, Tick};
+pub use task::{Side, TaskIntent, WheelIntent};
 pub use verify::{verify, Bound, Finding, Path, Report, VerifyConfig, VerifyError};

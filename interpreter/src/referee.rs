@@ -1,5 +1,6 @@
 //! The referee: schedules each reaction's terminals into ticks and runs them through the
-//! discrete cockpit model.
+//! discrete cockpit model, judging each reaction as the task it carries out (the intent its
+//! planner command declares in the bindings' `[[task]]` tables).
 
 use crate::binding::BindingSet;
 use crate::model::{CockpitModel, Violation};
@@ -29,9 +30,17 @@ impl<'b> Referee<'b> {
         self.model = model;
     }
 
-    /// Schedules one reaction's terminals and applies every tick; returns the ticks and the
-    /// violations, in order. Cannot fail: the bindings are complete for their system.
-    pub fn apply(&mut self, terminals: &[SystemTerminal]) -> (Vec<Tick>, Vec<Violation>) {
+    /// Schedules one reaction's terminals and applies every tick, then judges the task as a
+    /// whole; returns the ticks and the violations, in order. `task` is the planner command the
+    /// reaction carries out, `None` at end of input (judged as a task that keeps the wheel).
+    /// Cannot fail: the bindings are complete for their system.
+    pub fn apply(
+        &mut self,
+        task: Option<&str>,
+        terminals: &[SystemTerminal],
+    ) -> (Vec<Tick>, Vec<Violation>) {
+        let intent = task.map(|t| self.bindings.task(t)).unwrap_or_default();
+        self.model.begin_task(&intent);
         let ticks = schedule(terminals, self.bindings);
         let mut violations = Vec::new();
         for tick in &ticks {
@@ -42,6 +51,12 @@ impl<'b> Referee<'b> {
                 .collect();
             violations.extend(self.model.apply_tick(&bound));
         }
+        // Task-level violations name the task's last terminal, or the task when it had none.
+        let last = terminals.last().map_or_else(
+            || task.unwrap_or("end of input").to_string(),
+            |&t| self.bindings.get(t).terminal.clone(),
+        );
+        violations.extend(self.model.end_task(&last));
         (ticks, violations)
     }
 }

@@ -319,7 +319,7 @@ pub fn verify(
             }
             finishes = true;
             referee.set_model(model.clone());
-            let violations = referee_violations(&mut referee, &ending);
+            let violations = referee.apply(None, ending.emitted()).1;
             // The path is only walked back when there is something to report.
             if !violations.is_empty() {
                 let path = path_to(&parents, &commands, idx).then(None, &choices);
@@ -337,7 +337,7 @@ pub fn verify(
                 accepted_somewhere[command_idx] = true;
                 report.n_transitions += 1;
                 referee.set_model(model.clone());
-                let violations = referee_violations(&mut referee, &reaction);
+                let violations = referee.apply(Some(command), reaction.emitted()).1;
                 if !violations.is_empty() {
                     let path = path_to(&parents, &commands, idx).then(Some(command), &choices);
                     record(violations, path, false, &mut report);
@@ -410,8 +410,4 @@ pub fn verify(
         .map(|(c, _)| c.clone())
         .collect();
     Ok(report)
-}
-
-fn referee_violations(referee: &mut Referee<'_>, reaction: &SystemReaction) -> Vec<Violation> {
-    referee.apply(reaction.emitted()).1
 }

@@ -203,3 +203,71 @@ fn a_field_the_action_does_not_use_is_refused() {
         "`rim_angle_deg` does not apply to a grab of the accelerator",
     );
 }
+
+/// The cockpit's bindings with one more `[[task]]` table at the end; the expected header's
+/// position is that of `needle` inside the appended table.
+fn task_refused(table: &str, needle: &str, message: &str, code: Code) {
+    let (system, text) = cockpit();
+    let text = format!("{text}\n[[task]]\n{table}\n");
+    let table_at = text.rfind("[[task]]").unwrap();
+    let offset = table_at + text[table_at..].find(needle).unwrap();
+    let (line, col) = SourceFile::new("b.toml", &text).line_col(offset);
+    assert_eq!(
+        headers(&system, &text),
+        [format!("b.toml:{line}:{col}: error: {message} [{code}]")],
+        "{table}"
+    );
+}
+
+#[test]
+fn a_task_table_names_a_planner_command_once_and_checks_its_fields() {
+    task_refused(
+        "command = \"Fly\"",
+        "\"Fly\"",
+        "`[[task]]` for `Fly`, which is not a planner command of the system",
+        Code::UnknownTask,
+    );
+    task_refused(
+        "command = \"TurnLeft\"",
+        "\"TurnLeft\"",
+        "`TurnLeft` has two `[[task]]` tables",
+        Code::TaskTwice,
+    );
+    for (value, shown) in [
+        ("nan", "NaN"),
+        ("inf", "inf"),
+        ("-1e300", "-1e300"),
+        ("1080.5", "1080.5"),
+    ] {
+        task_refused(
+            &format!("command = \"Accelerate\"\nwheel_by_deg = {value}"),
+            value,
+            &format!("`wheel_by_deg` is {shown}, expected degrees within ±1080"),
+            Code::NumberOutOfRange,
+        );
+    }
+    task_refused(
+        "command = \"Accelerate\"\nwheel_by_deg = 1.0\nwheel_to_deg = 0.0",
+        "0.0",
+        "a task gives both `wheel_by_deg` and `wheel_to_deg`",
+        Code::BindingSyntax,
+    );
+    task_refused(
+        "command = \"Accelerate\"\nlane_change = \"up\"",
+        "\"up\"",
+        "unknown `lane_change` value `up`",
+        Code::BindingSyntax,
+    );
+    task_refused(
+        "command = \"Accelerate\"\nlane_change = \"left\"\nwheel_to_deg = 10.0",
+        "10.0",
+        "a lane change gives a wheel angle",
+        Code::BindingSyntax,
+    );
+    task_refused(
+        "command = \"Accelerate\"\nends_parked = 1",
+        "1",
+        "`task.ends_parked` is an integer, expected a boolean",
+        Code::BindingSyntax,
+    );
+}

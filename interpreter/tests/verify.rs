@@ -116,7 +116,7 @@ fn the_broken_variant_is_caught_with_a_counterexample_that_replays() {
     let mut found = Vec::new();
     for command in &finding.path.commands {
         let reaction = generator.react(command).unwrap();
-        found.extend(referee.apply(reaction.emitted()).1);
+        found.extend(referee.apply(Some(command), reaction.emitted()).1);
     }
     assert!(found.contains(&finding.violation), "{found:?}");
     // Its wheel never finishes (the central never sends Finish): every state is a deadlock.

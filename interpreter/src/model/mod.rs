@@ -1,17 +1,23 @@
 //! The discrete cockpit model: the referee that checks every terminal.
 //!
 //! State: what each limb holds (nothing, or a control at a point); each control's discrete
-//! position (wheel angle, pedal travel, lever gate and gear, stalk detent, handbrake). Applying
-//! a tick of terminals reports [`Violation`]s by kind and never panics: a bad terminal is
-//! reported, and the state goes on as sensibly as it can (a motion beyond a range is clamped,
-//! a refused grab leaves the limb where it was).
+//! position (wheel angle, pedal travel, lever gate and gear, stalk detent, handbrake); the car
+//! (stopped, or moving one way at a speed) and how long the signal has been on. Applying a tick
+//! of terminals reports [`Violation`]s by kind and never panics: a bad terminal is reported,
+//! and the state goes on as sensibly as it can (a motion beyond a range is clamped, a refused
+//! grab leaves the limb where it was). A task is judged as a whole between
+//! [`CockpitModel::begin_task`] and [`CockpitModel::end_task`].
 //!
 //! The model is a value (`Clone + Eq + Hash`), so an exhaustive search can intern it. How each
-//! control moves is in `controls`; what is reported, in `violation`.
+//! control moves is in `controls`; the car, in `car`; the driving rules, in `driving`; what is
+//! reported, in `violation`.
 
+mod car;
 mod controls;
+mod driving;
 mod violation;
 
+pub use car::{CarConfig, Direction, Motion, SpeedBand};
 pub use violation::{Violation, ViolationKind};
 
 use crate::action::{Act, Action, Binding, Control, Gate, Gear, Limb, StalkPosition};
@@ -64,6 +70,16 @@ pub struct ModelConfig {
     /// How far a hand on the wheel can be carried round from where it grabbed, each way,
     /// degrees (beyond that the arm cannot follow: the hand must regrab).
     pub hand_reach_deg: f64,
+    /// The car's speeds and braking.
+    pub car: CarConfig,
+    /// How long a lane change's signal must be on before it steers, seconds (two seconds of
+    /// warning, the figure the UK Highway Code's two-second rule and most driving schools use).
+    pub signal_min_s: f64,
+    /// How far a lane change's steering may be from an S-curve: |∫θ dt| at most this fraction
+    /// of ∫|θ| dt.
+    pub s_curve_tolerance: f64,
+    /// How far from where a task means to leave the wheel it may end, degrees.
+    pub wheel_intent_tolerance_deg: f64,
 }
 
 impl Default for ModelConfig {
@@ -72,6 +88,10 @@ impl Default for ModelConfig {
             wheel_lock_deg: 540.0,
             clutch_pressed: 0.999,
             hand_reach_deg: 120.0,
+            car: CarConfig::default(),
+            signal_min_s: 2.0,
+            s_curve_tolerance: 0.1,
+            wheel_intent_tolerance_deg: 0.5,
         }
     }
 }
@@ -92,9 +112,19 @@ pub struct CockpitModel {
     stalk: StalkPosition,
     handbrake_up: bool,
     handbrake_button: bool,
+    motion: Motion,
+    /// How long the stalk has stood in its signalling detent, milliseconds, counted up to
+    /// `signal_min_ms` only (0 when off).
+    signal_ms: i64,
+    /// The running task's record, `None` between tasks.
+    task: Option<driving::TaskProgress>,
     wheel_lock_mdeg: i64,
     clutch_pressed: i64,
     hand_reach_mdeg: i64,
+    car: car::CarLimits,
+    signal_min_ms: i64,
+    s_curve_tolerance_permille: i64,
+    wheel_intent_tolerance_mdeg: i64,
 }
 
 impl Default for CockpitModel {
@@ -114,7 +144,7 @@ fn pedal_index(control: Control) -> Option<usize> {
 
 impl CockpitModel {
     /// Parked: limbs free, wheel straight, pedals up, lever in neutral (3-4 gate), stalk off,
-    /// handbrake on.
+    /// handbrake on, the car stopped.
     pub fn new(config: ModelConfig) -> CockpitModel {
         CockpitModel {
             limbs: [Hold::Free, Hold::Free, Hold::Free, Hold::Free],
@@ -130,7 +160,24 @@ impl CockpitModel {
             wheel_lock_mdeg: milli(config.wheel_lock_deg),
             clutch_pressed: milli(config.clutch_pressed),
             hand_reach_mdeg: milli(config.hand_reach_deg),
+            motion: Motion::Stopped,
+            signal_ms: 0,
+            task: None,
+            car: car::CarLimits::new(&config.car),
+            signal_min_ms: milli(config.signal_min_s),
+            s_curve_tolerance_permille: milli(config.s_curve_tolerance),
+            wheel_intent_tolerance_mdeg: milli(config.wheel_intent_tolerance_deg),
         }
+    }
+
+    /// The car: stopped, or moving.
+    pub fn motion(&self) -> Motion {
+        self.motion
+    }
+
+    /// The car's speed band.
+    pub fn speed_band(&self) -> SpeedBand {
+        car::band(self.motion, &self.car)
     }
 
     /// Where a hand holding the wheel is on the rim now, degrees as seen by the driver
@@ -210,6 +257,7 @@ impl CockpitModel {
     /// (a synchronized group moves its control once), then checks that every limb still holding
     /// a moved control moved with it.
     pub fn apply_tick(&mut self, tick: &[&Binding]) -> Vec<Violation> {
+        let before = self.before_tick();
         let mut violations = Vec::new();
         let mut report = |kind: ViolationKind, binding: &Binding, message: String| {
             violations.push(Violation {
@@ -245,6 +293,9 @@ impl CockpitModel {
                         ),
                     ),
                     Hold::Free => {
+                        if let Some(message) = self.pedal_foot_problem(limb, binding.control) {
+                            report(ViolationKind::PedalFoot, binding, message);
+                        }
                         let rim = match (grip.rim_angle_deg, binding.control) {
                             (Some(angle), Control::Wheel) => Some(RimGrip {
                                 point_mdeg: milli(angle),
@@ -281,6 +332,15 @@ impl CockpitModel {
                         );
                     }
                 }
+                Action::Hold if !self.holds(limb, binding.control) => report(
+                    ViolationKind::NotHolding,
+                    binding,
+                    format!(
+                        "{} holds the {}, which it does not hold",
+                        limb.as_str(),
+                        binding.control.as_str()
+                    ),
+                ),
                 _ => {}
             }
         }
@@ -368,12 +428,13 @@ impl CockpitModel {
                 Some(Action::Lever(motion)) => self.move_lever(*motion),
                 Some(Action::Stalk(to)) => self.move_stalk(*to),
                 Some(Action::Handbrake(motion)) => self.work_handbrake(*motion),
-                Some(Action::Grab(_) | Action::Release) | None => None,
+                Some(Action::Grab(_) | Action::Release | Action::Hold) | None => None,
             };
             if let Some((kind, message)) = problem {
                 report(kind, first, message);
             }
         }
+        violations.extend(self.judge_tick(tick, &before));
         violations
     }
 
@@ -384,3 +445,5 @@ impl CockpitModel {
 
 #[cfg(test)]
 mod test;
+#[cfg(test)]
+mod test_driving;

@@ -163,7 +163,8 @@ fn every_rule_fires_where_it_should() {
         (
             "gear without clutch",
             vec![vec![&plv], vec![&x12], vec![&nf]],
-            vec![("lever.NF", GearWithoutClutch)],
+            // Standing in gear with the clutch up stalls the engine, too.
+            vec![("lever.NF", GearWithoutClutch), ("lever.NF", Stall)],
         ),
         (
             "gear with clutch",
