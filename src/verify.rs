@@ -112,6 +112,21 @@ pub fn run(path: &Path, max_states: usize, config: Config) -> Result<ExitCode, F
             ),
         )?;
     }
+    if report.refusals.is_empty() {
+        output::line(&mut out, "refused tasks: none")?;
+    }
+    for refusal in &report.refusals {
+        output::line(
+            &mut out,
+            &format!(
+                "refused task: {} is offered by the central grammar, but {} refuses `{}`\n  reproduce: {}",
+                refusal.task,
+                refusal.component,
+                refusal.command,
+                reproduce(&refusal.path.commands, &refusal.path.choices)
+            ),
+        )?;
+    }
     if report.n_deadlocks == 0 {
         output::line(
             &mut out,

@@ -41,4 +41,4 @@ pub use model::{CockpitModel, ModelConfig, RimGrip, Violation, ViolationKind};
 pub use referee::Referee;
 pub use schedule::{schedule, SyncGroup, Tick};
 pub use task::{Side, TaskIntent, WheelIntent};
-pub use verify::{verify, Bound, Finding, Path, Report, VerifyConfig, VerifyError};
+pub use verify::{verify, Bound, Finding, Path, Refusal, Report, VerifyConfig, VerifyError};

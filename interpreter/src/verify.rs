@@ -7,8 +7,9 @@
 //! is a shortest one; states are interned. Reported: states and transitions explored, every
 //! reachable model violation (once per kind and terminal) with a shortest counterexample —
 //! a command stream and the choices that `chauffeur generate --policy scripted` replays —,
-//! deadlocks (states from which no command sequence can finish), and planner commands never
-//! accepted anywhere.
+//! every task the central grammar offers where a component refuses it (the planner would send
+//! it and nothing would happen), deadlocks (states from which no command sequence can finish),
+//! and planner commands never accepted anywhere.
 //!
 //! Two bounds stop it: a number of states and an estimate of the memory the search holds (the
 //! visited set, the queue, the graph and the generator's caches). A stopped search says which
@@ -19,7 +20,9 @@ use crate::binding::BindingSet;
 use crate::model::{CockpitModel, Violation};
 use crate::referee::Referee;
 use chauffeur_grammar::generator::{Config, GenerateError, ScriptedPolicy};
-use chauffeur_grammar::system::{System, SystemGenerator, SystemReaction, SystemState};
+use chauffeur_grammar::system::{
+    System, SystemGenerator, SystemIgnore, SystemReaction, SystemState,
+};
 use std::collections::{HashMap, VecDeque};
 use std::mem::size_of;
 
@@ -122,6 +125,20 @@ pub struct Finding {
     pub at_end: bool,
 }
 
+/// A task the central grammar offers in a reachable state, which every way of carrying out is
+/// refused by a component there: the planner sends it, and nothing happens.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    /// The planner command.
+    pub task: String,
+    /// The component that refused (on the deepest attempt).
+    pub component: String,
+    /// The component command it refused, by system name.
+    pub command: String,
+    /// The commands and choices that reach the state; the task is the last command.
+    pub path: Path,
+}
+
 /// What a verification found.
 #[derive(Clone, Debug, Default)]
 pub struct Report {
@@ -135,6 +152,9 @@ pub struct Report {
     pub memory_bytes: usize,
     /// Reachable violations, once per (kind, terminal), shortest first.
     pub violations: Vec<Finding>,
+    /// Tasks offered but refused by a component, once per (task, component command), shortest
+    /// first.
+    pub refusals: Vec<Refusal>,
     /// Shortest paths to states from which no command sequence can finish (at most 10); only
     /// judged when exhaustive.
     pub deadlocks: Vec<Path>,
@@ -150,10 +170,13 @@ impl Report {
         self.bounded_by.is_none()
     }
 
-    /// Whether anything was found: a violation (found even by a bounded search), a deadlock
-    /// or a command never accepted.
+    /// Whether anything was found: a violation or a refused task (found even by a bounded
+    /// search), a deadlock or a command never accepted.
     pub fn has_findings(&self) -> bool {
-        !self.violations.is_empty() || self.n_deadlocks > 0 || !self.never_accepted.is_empty()
+        !self.violations.is_empty()
+            || !self.refusals.is_empty()
+            || self.n_deadlocks > 0
+            || !self.never_accepted.is_empty()
     }
 
     /// Whether the search was exhaustive and found nothing.
@@ -287,6 +310,7 @@ pub fn verify(
     edges.push(Vec::new());
     let mut queue = VecDeque::from([(0usize, start)]);
     let mut seen_violations: HashMap<(String, String), ()> = HashMap::new();
+    let mut seen_refusals: HashMap<(usize, String), ()> = HashMap::new();
     let mut accepted_somewhere = vec![false; commands.len()];
     let mut can_finish: Vec<bool> = Vec::new();
     let mut record = |violations: Vec<Violation>, path: Path, at_end: bool, report: &mut Report| {
@@ -331,6 +355,23 @@ pub fn verify(
             for (reaction, choices, next_state) in
                 outcomes(&mut generator, &state, |g| g.react(command))?
             {
+                if let Some(SystemIgnore::Refused {
+                    component,
+                    command: refused,
+                }) = reaction.reason()
+                {
+                    if seen_refusals
+                        .insert((command_idx, refused.clone()), ())
+                        .is_none()
+                    {
+                        report.refusals.push(Refusal {
+                            task: command.clone(),
+                            component: component.clone(),
+                            command: refused.clone(),
+                            path: path_to(&parents, &commands, idx).then(Some(command), &choices),
+                        });
+                    }
+                }
                 if !reaction.is_accepted() {
                     continue;
                 }
