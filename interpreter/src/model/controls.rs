@@ -24,16 +24,18 @@ pub(super) fn milli(value: f64) -> i64 {
 
 impl CockpitModel {
     /// Turns the wheel by an arc; beyond the lock, or beyond a hand's reach round the rim, is
-    /// out of range.
-    pub(super) fn turn_wheel(&mut self, arc_deg: f64) -> Problem {
+    /// out of range — every such problem, not only the first (both hands can be carried too
+    /// far at once).
+    pub(super) fn turn_wheel(&mut self, arc_deg: f64) -> Vec<(ViolationKind, String)> {
+        let mut problems = Vec::new();
         let target = self.wheel_mdeg.saturating_add(milli(arc_deg));
         self.wheel_mdeg = target.clamp(-self.wheel_lock_mdeg, self.wheel_lock_mdeg);
         if target != self.wheel_mdeg {
-            return range(format!(
+            problems.extend(range(format!(
                 "the wheel would turn to {:.1}°, beyond its lock at ±{:.1}°",
                 target as f64 / MILLI,
                 self.wheel_lock_mdeg as f64 / MILLI
-            ));
+            )));
         }
         for limb in Limb::ALL {
             if let Hold::On {
@@ -47,16 +49,16 @@ impl CockpitModel {
                     .saturating_sub(grip.wheel_at_grab_mdeg)
                     .saturating_abs();
                 if carried > self.hand_reach_mdeg {
-                    return range(format!(
+                    problems.extend(range(format!(
                         "{} would be carried {:.1}° round the rim from where it grabbed, beyond its reach of {:.1}°",
                         limb.as_str(),
                         carried as f64 / MILLI,
                         self.hand_reach_mdeg as f64 / MILLI
-                    ));
+                    )));
                 }
             }
         }
-        None
+        problems
     }
 
     /// Moves pedal `pedal` (an index into the travels); beyond 0..1 is out of range.

@@ -419,18 +419,23 @@ impl CockpitModel {
                     );
                 }
             }
-            let problem = match first.action() {
+            let problems: Vec<(ViolationKind, String)> = match first.action() {
                 Some(Action::Turn { arc_deg }) => self.turn_wheel(*arc_deg),
                 Some(Action::Press(motion)) => match pedal_index(control) {
-                    Some(pedal) => self.press_pedal(control, pedal, *motion),
-                    None => None,
+                    Some(pedal) => self
+                        .press_pedal(control, pedal, *motion)
+                        .into_iter()
+                        .collect(),
+                    None => Vec::new(),
                 },
-                Some(Action::Lever(motion)) => self.move_lever(*motion),
-                Some(Action::Stalk(to)) => self.move_stalk(*to),
-                Some(Action::Handbrake(motion)) => self.work_handbrake(*motion),
-                Some(Action::Grab(_) | Action::Release | Action::Hold) | None => None,
+                Some(Action::Lever(motion)) => self.move_lever(*motion).into_iter().collect(),
+                Some(Action::Stalk(to)) => self.move_stalk(*to).into_iter().collect(),
+                Some(Action::Handbrake(motion)) => {
+                    self.work_handbrake(*motion).into_iter().collect()
+                }
+                Some(Action::Grab(_) | Action::Release | Action::Hold) | None => Vec::new(),
             };
-            if let Some((kind, message)) = problem {
+            for (kind, message) in problems {
                 report(kind, first, message);
             }
         }

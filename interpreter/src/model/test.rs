@@ -304,3 +304,50 @@ fn absurd_limits_and_arcs_saturate_instead_of_wrapping() {
     assert!(model.apply_tick(&[&back]).is_empty());
     assert_eq!(model.wheel_angle_deg(), -0.001);
 }
+
+#[test]
+fn every_problem_of_one_motion_is_reported() {
+    // The wheel beyond its lock and both hands beyond their reach, in one turn: three
+    // violations at the one terminal, not only the first.
+    let config = ModelConfig {
+        wheel_lock_deg: 130.0,
+        ..ModelConfig::default()
+    };
+    let grab_at = |terminal: &str, limb: Limb, rim: f64| {
+        bind(
+            terminal,
+            limb,
+            Control::Wheel,
+            Action::Grab(Grip {
+                point: terminal.into(),
+                rim_angle_deg: Some(rim),
+            }),
+        )
+    };
+    let pl1 = grab_at("wheel.PL1", Limb::LeftHand, 90.0);
+    let pr1 = grab_at("wheel.PR1", Limb::RightHand, -90.0);
+    let lwl = turn("wheel.LWL", Limb::LeftHand, 150.0);
+    let rwl = turn("wheel.RWL", Limb::RightHand, 150.0);
+    let mut model = CockpitModel::new(config);
+    assert!(model.apply_tick(&[&pl1, &pr1]).is_empty());
+    let got: Vec<(String, ViolationKind, String)> = model
+        .apply_tick(&[&lwl, &rwl])
+        .into_iter()
+        .map(|v| (v.terminal, v.kind, v.message))
+        .collect();
+    let at = |message: &str| {
+        (
+            "wheel.LWL".to_string(),
+            ViolationKind::OutOfRange,
+            message.to_string(),
+        )
+    };
+    assert_eq!(
+        got,
+        [
+            at("the wheel would turn to 150.0°, beyond its lock at ±130.0°"),
+            at("left_hand would be carried 130.0° round the rim from where it grabbed, beyond its reach of 120.0°"),
+            at("right_hand would be carried 130.0° round the rim from where it grabbed, beyond its reach of 120.0°"),
+        ]
+    );
+}
