@@ -397,7 +397,7 @@ fn verify_reports_clean_or_a_counterexample_that_generate_reproduces() {
     let stdout = text(&clean.stdout);
     assert!(stdout.contains("; exhaustive\n"), "{stdout}");
     assert!(
-        stdout.contains("violations: none\ndeadlocks: none\ntask commands never accepted: none\n"),
+        stdout.contains("violations: none\nrefused tasks: none\ndeadlocks: none\ntask commands never accepted: none\n"),
         "{stdout}"
     );
 

@@ -37,7 +37,7 @@ fn a_bounded_search_is_not_a_pass() {
     );
     assert!(
         text.ends_with(
-            "violations: none\ndeadlocks: not judged (not exhaustive)\ntask commands never accepted: not judged (not exhaustive)\n"
+            "violations: none\nrefused tasks: none\ndeadlocks: not judged (not exhaustive)\ntask commands never accepted: not judged (not exhaustive)\n"
         ),
         "{text}"
     );
