@@ -16,8 +16,9 @@
 //! Motions: `turn` has `arc_deg` (+ = left); `press` has `travel_step` (a signed fraction of
 //! full travel) or `travel_to` (an absolute fraction); `lever` has `to` = `neutral_plane`,
 //! `gate_12`, `gate_34`, `gate_5r`, `forward` or `back`; `stalk` has `to` = `left`, `off`,
-//! `right`; `handbrake` has `to` = `up`, `down` or `button`. For a foot, `grab` puts it on the
-//! pedal's pad and `release` takes it off.
+//! `right`; `handbrake` has `to` = `up`, `down` or `button`; `hold` keeps the control where it
+//! is for `duration_s`. For a foot, `grab` puts it on the pedal's pad and `release` takes it off.
+//! `[[task]]` tables say what planner commands intend ([`crate::task`]).
 //!
 //! Loading checks every field where it is read — each number finite and in its range
 //! (`arc_deg` non-zero within ±1080, `rim_angle_deg` within ±180, `travel_step` non-zero within
@@ -555,7 +556,7 @@ pub fn load_bindings(file: &SourceFile, system: &System) -> Result<BindingSet, V
     }
     let tasks = load_tasks(&raw.task, system, &mut diagnostics);
     // Without a diagnostic every cell is filled: each terminal was bound (else G041) and its
-    // binding parsed (else one of G040, G044–G046).
+    // binding parsed (else one of G040, G044–G046); the tasks are checked apart (G047, G048).
     let dense: Option<Vec<Vec<Binding>>> = table
         .into_iter()
         .map(|row| row.into_iter().collect())
