@@ -1,12 +1,14 @@
 //! `chauffeur generate FILE`: the docs/design.md §3 transcript.
 
 use crate::output::{
-    self, Accepted, Always, End, Failure, Ignored, IgnoredDetail, Refereed, ViolationRecord,
+    self, Accepted, Always, CarRecord, End, Failure, Ignored, IgnoredDetail, Refereed,
+    ViolationRecord,
 };
 use chauffeur_grammar::generator::{
     Choice, ChoicePolicy, Config, FirstPolicy, Generator, IgnoreReason, RandomPolicy, DEFAULT_SEED,
 };
 use chauffeur_grammar::system::{check_system, SystemGenerator, SystemIgnore, SystemReaction};
+use chauffeur_interpreter::model::{Direction, Motion, SpeedBand};
 use chauffeur_interpreter::{CockpitModel, Referee, Tick, Violation};
 use std::cell::Cell;
 use std::io::{BufRead, Read};
@@ -417,11 +419,18 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
     // With bindings: the ticks of the reaction and what the model says of them.
     let mut refereed = |task: Option<&str>,
                         reaction: &SystemReaction|
-     -> Result<Option<(Vec<_>, Vec<_>)>, Failure> {
+     -> Result<Option<(Vec<_>, Vec<_>, Motion, SpeedBand)>, Failure> {
         let Some(referee) = referee.as_mut() else {
             return Ok(None);
         };
-        Ok(Some(referee.apply(task, reaction.emitted())))
+        let (ticks, violations) = referee.apply(task, reaction.emitted());
+        let model = referee.model();
+        Ok(Some((
+            ticks,
+            violations,
+            model.motion(),
+            model.speed_band(),
+        )))
     };
     let mut answer = |command: &str| -> Result<(), Failure> {
         let reaction = generator
@@ -492,16 +501,30 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The ticks and the model's findings as transcript fields.
+/// The ticks, the car and the model's findings as transcript fields.
 fn refereed_record<'a>(
     system: &chauffeur_grammar::system::System,
-    (ticks, violations): &'a (Vec<Tick>, Vec<Violation>),
+    (ticks, violations, motion, band): &'a (Vec<Tick>, Vec<Violation>, Motion, SpeedBand),
 ) -> Refereed<'a> {
+    let seconds: f64 = ticks.iter().map(|t| t.duration_s).sum();
     Refereed {
         ticks: ticks
             .iter()
             .map(|t| t.terminals.iter().map(|&t| system.name_of(t)).collect())
             .collect(),
+        duration_s: (seconds * 1000.0).round() / 1000.0,
+        car: CarRecord {
+            band: match band {
+                SpeedBand::Stopped => "stopped",
+                SpeedBand::Creeping => "creeping",
+                SpeedBand::Driving => "driving",
+            },
+            direction: motion.direction().map(|d| match d {
+                Direction::Forward => "forward",
+                Direction::Backward => "backward",
+            }),
+            speed_mps: motion.speed_mps(),
+        },
         violations: violations
             .iter()
             .map(|v| ViolationRecord {

@@ -121,12 +121,28 @@ pub struct End<'a> {
     pub refereed: Option<Refereed<'a>>,
 }
 
-/// With bindings: the reaction's ticks (terminals run together) and the model's findings.
+/// With bindings: the reaction's ticks (terminals run together), how long they take, the car
+/// after them and the model's findings.
 #[derive(Serialize)]
 pub struct Refereed<'a> {
     pub ticks: Vec<Vec<String>>,
+    /// The ticks' durations summed, seconds (rounded to milliseconds).
+    pub duration_s: f64,
+    pub car: CarRecord,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub violations: Vec<ViolationRecord<'a>>,
+}
+
+/// The car in the discrete model after a reaction.
+#[derive(Serialize)]
+pub struct CarRecord {
+    /// `stopped`, `creeping` or `driving`.
+    pub band: &'static str,
+    /// `forward` or `backward`; absent when stopped.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direction: Option<&'static str>,
+    /// Metres per second.
+    pub speed_mps: f64,
 }
 
 /// One finding of the discrete model.
@@ -163,6 +179,12 @@ mod test {
             emitted: vec!["t"],
             refereed: Some(Refereed {
                 ticks: vec![vec!["t".to_string()]],
+                duration_s: 1.5,
+                car: CarRecord {
+                    band: "creeping",
+                    direction: Some("forward"),
+                    speed_mps: 2.778,
+                },
                 violations: vec![ViolationRecord {
                     kind: "k",
                     terminal: "t",
@@ -172,7 +194,7 @@ mod test {
         };
         assert_eq!(
             serde_json::to_string(&end).unwrap(),
-            r#"{"end":true,"complete":false,"dispatched":["wheel.Go"],"emitted":["t"],"ticks":[["t"]],"violations":[{"kind":"k","terminal":"t","message":"m"}]}"#
+            r#"{"end":true,"complete":false,"dispatched":["wheel.Go"],"emitted":["t"],"ticks":[["t"]],"duration_s":1.5,"car":{"band":"creeping","direction":"forward","speed_mps":2.778},"violations":[{"kind":"k","terminal":"t","message":"m"}]}"#
         );
     }
 }
