@@ -1,7 +1,9 @@
-//! The four scenario streams (`scenarios/streams/*.txt`) through the whole cockpit system, as
-//! `chauffeur generate` prints them for a fixed seed: the exact dispatched commands, terminals
-//! and ticks are snapshots in `tests/snapshots/`, and the model must report nothing. Run with
-//! `UPDATE_SNAPSHOTS=1` to rewrite the snapshots after an intended change, then review the diff.
+//! The scenario streams (`scenarios/streams/*.txt`) through the whole cockpit system, as
+//! `chauffeur generate` prints them for a fixed seed: the exact dispatched commands, terminals,
+//! ticks, durations and car states are snapshots in `tests/snapshots/`, the model must report
+//! nothing, and each stream leaves the car as it means to (driving, or stopped and complete).
+//! Run with `UPDATE_SNAPSHOTS=1` to rewrite the snapshots after an intended change, then review
+//! the diff.
 
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
@@ -27,8 +29,28 @@ fn run_stream(name: &str) -> String {
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
-fn check(name: &str) {
+/// How a stream leaves the car, from its end-of-input line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Ends {
+    /// Moving at driving speed; the input could go on (not complete).
+    Driving,
+    /// Standing, with every grammar able to finish.
+    StoppedComplete,
+}
+
+fn check(name: &str, ends: Ends) {
     let got = run_stream(name);
+    let end: serde_json::Value = got
+        .lines()
+        .last()
+        .and_then(|line| serde_json::from_str(line).ok())
+        .expect("an end-of-input line");
+    let (band, complete) = match ends {
+        Ends::Driving => ("driving", false),
+        Ends::StoppedComplete => ("stopped", true),
+    };
+    assert_eq!(end["car"]["band"], band, "{name}: {end}");
+    assert_eq!(end["complete"], complete, "{name}: {end}");
     for line in got.lines() {
         let value: serde_json::Value = serde_json::from_str(line).expect("json line");
         assert!(
@@ -72,20 +94,25 @@ fn check(name: &str) {
 
 #[test]
 fn start_off() {
-    check("start_off");
+    check("start_off", Ends::Driving);
 }
 
 #[test]
 fn lane_change() {
-    check("lane_change");
+    check("lane_change", Ends::Driving);
 }
 
 #[test]
 fn parking() {
-    check("parking");
+    check("parking", Ends::StoppedComplete);
 }
 
 #[test]
 fn emergency_stop() {
-    check("emergency_stop");
+    check("emergency_stop", Ends::StoppedComplete);
+}
+
+#[test]
+fn stop_and_go() {
+    check("stop_and_go", Ends::StoppedComplete);
 }
