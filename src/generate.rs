@@ -440,7 +440,13 @@ fn run_system(settings: Settings) -> Result<ExitCode, Failure> {
         match reaction.reason() {
             None => {
                 let emitted = names(&reaction);
-                let judged = refereed(Some(command), &reaction)?;
+                // The task as the bindings' `[[task]]` tables name it: the central command, or
+                // without a central grammar the component command it resolved to.
+                let task = match system.central() {
+                    Some(_) => Some(command),
+                    None => reaction.dispatched().first().map(String::as_str),
+                };
+                let judged = refereed(task, &reaction)?;
                 output::record(
                     &mut out,
                     &Accepted {
@@ -530,6 +536,7 @@ fn refereed_record<'a>(
             .map(|v| ViolationRecord {
                 kind: v.kind.as_str(),
                 terminal: &v.terminal,
+                task: v.task.as_deref(),
                 message: &v.message,
             })
             .collect(),

@@ -150,6 +150,9 @@ pub struct CarRecord {
 pub struct ViolationRecord<'a> {
     pub kind: &'a str,
     pub terminal: &'a str,
+    /// For a rule judged at a task's end, the task.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub task: Option<&'a str>,
     pub message: &'a str,
 }
 
@@ -188,6 +191,7 @@ mod test {
                 violations: vec![ViolationRecord {
                     kind: "k",
                     terminal: "t",
+                    task: None,
                     message: "m",
                 }],
             }),

@@ -102,10 +102,10 @@ pub fn run(path: &Path, max_states: usize, config: Config) -> Result<ExitCode, F
                 "violation: {} at {}{}: {}\n  reproduce: {}",
                 finding.violation.kind.as_str(),
                 finding.violation.terminal,
-                if finding.at_end {
-                    " (at end of input)"
-                } else {
-                    ""
+                match (&finding.violation.task, finding.at_end) {
+                    (_, true) => " (at end of input)".to_string(),
+                    (Some(task), false) => format!(" (end of {task})"),
+                    (None, false) => String::new(),
                 },
                 finding.violation.message,
                 reproduce(&finding.path.commands, &finding.path.choices)

@@ -489,7 +489,7 @@ pub fn load_bindings(file: &SourceFile, system: &System) -> Result<BindingSet, V
             Code::BindingSyntax,
             at,
             said.message,
-            "a bindings file is a list of `[[bind]]` tables; see the module docs for the fields",
+            "a bindings file is a list of `[[bind]]` tables and, optionally, `[[task]]` tables; see docs/bindings-file.md for the fields",
         );
         vec![match said.note {
             Some(note) => diagnostic.with_note(note),

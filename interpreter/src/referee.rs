@@ -5,6 +5,7 @@
 use crate::binding::BindingSet;
 use crate::model::{CockpitModel, Violation};
 use crate::schedule::{schedule, Tick};
+use crate::task::TaskIntent;
 use chauffeur_grammar::system::SystemTerminal;
 
 /// Bindings plus a model state: feed it what a system emits, reaction by reaction.
@@ -32,14 +33,22 @@ impl<'b> Referee<'b> {
 
     /// Schedules one reaction's terminals and applies every tick, then judges the task as a
     /// whole; returns the ticks and the violations, in order. `task` is the planner command the
-    /// reaction carries out, `None` at end of input (judged as a task that keeps the wheel).
+    /// reaction carries out, `None` at end of input — judged as a task that keeps the wheel and
+    /// must leave the car parked (a drive ends with the car secured, whatever the grammars
+    /// allow).
     /// Cannot fail: the bindings are complete for their system.
     pub fn apply(
         &mut self,
         task: Option<&str>,
         terminals: &[SystemTerminal],
     ) -> (Vec<Tick>, Vec<Violation>) {
-        let intent = task.map(|t| self.bindings.task(t)).unwrap_or_default();
+        let intent = match task {
+            Some(task) => self.bindings.task(task),
+            None => TaskIntent {
+                ends_parked: true,
+                ..TaskIntent::default()
+            },
+        };
         self.model.begin_task(&intent);
         let ticks = schedule(terminals, self.bindings);
         let mut violations = Vec::new();
@@ -56,7 +65,10 @@ impl<'b> Referee<'b> {
             || task.unwrap_or("end of input").to_string(),
             |&t| self.bindings.get(t).terminal.clone(),
         );
-        violations.extend(self.model.end_task(&last));
+        violations.extend(self.model.end_task(&last).into_iter().map(|v| Violation {
+            task: task.map(str::to_string),
+            ..v
+        }));
         (ticks, violations)
     }
 }

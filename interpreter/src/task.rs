@@ -109,13 +109,19 @@ impl RawTask {
             (None, None) => WheelIntent::Keep,
             (Some(by), None) => WheelIntent::By(wheel_angle("wheel_by_deg", by)?),
             (None, Some(to)) => WheelIntent::To(wheel_angle("wheel_to_deg", to)?),
-            (Some(_), Some(to)) => {
+            (Some(by), Some(to)) => {
+                // Marked where the later of the two is written.
+                let later = if by.span().start > to.span().start {
+                    span(by)
+                } else {
+                    span(to)
+                };
                 return Err(Diagnostic::new(
                     Code::BindingSyntax,
                     "a task gives both `wheel_by_deg` and `wheel_to_deg`",
-                    Label::new(span(to), "the second"),
+                    Label::new(later, "the second"),
                 )
-                .with_help("a task turns the wheel by an arc or to an angle: keep one"))
+                .with_help("a task turns the wheel by an arc or to an angle: keep one"));
             }
         };
         let lane_change = match &self.lane_change {

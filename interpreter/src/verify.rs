@@ -150,7 +150,8 @@ pub struct Report {
     pub bounded_by: Option<Bound>,
     /// The search's estimated peak memory, bytes.
     pub memory_bytes: usize,
-    /// Reachable violations, once per (kind, terminal), shortest first.
+    /// Reachable violations, once per (kind, terminal, task — the task only for rules judged at
+    /// a task's end), shortest first.
     pub violations: Vec<Finding>,
     /// Tasks offered but refused by a component, once per (task, component command), shortest
     /// first.
@@ -309,7 +310,7 @@ pub fn verify(
     parents.push(None);
     edges.push(Vec::new());
     let mut queue = VecDeque::from([(0usize, start)]);
-    let mut seen_violations: HashMap<(String, String), ()> = HashMap::new();
+    let mut seen_violations: HashMap<(String, String, Option<String>), ()> = HashMap::new();
     let mut seen_refusals: HashMap<(usize, String), ()> = HashMap::new();
     let mut accepted_somewhere = vec![false; commands.len()];
     let mut can_finish: Vec<bool> = Vec::new();
@@ -318,6 +319,7 @@ pub fn verify(
             let key = (
                 violation.kind.as_str().to_string(),
                 violation.terminal.clone(),
+                violation.task.clone(),
             );
             if seen_violations.insert(key, ()).is_none() {
                 report.violations.push(Finding {
@@ -355,10 +357,15 @@ pub fn verify(
             for (reaction, choices, next_state) in
                 outcomes(&mut generator, &state, |g| g.react(command))?
             {
-                if let Some(SystemIgnore::Refused {
-                    component,
-                    command: refused,
-                }) = reaction.reason()
+                // Without a central grammar every command is a component's own: one not valid
+                // now is refused, and that is no finding.
+                if let (
+                    Some(_),
+                    Some(SystemIgnore::Refused {
+                        component,
+                        command: refused,
+                    }),
+                ) = (system.central(), reaction.reason())
                 {
                     if seen_refusals
                         .insert((command_idx, refused.clone()), ())

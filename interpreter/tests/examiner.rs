@@ -34,10 +34,8 @@ fn copy_tree(from: &Path, to: &Path) {
 /// verified.
 fn verify_mutated(name: &str, file: &str, from: &str, to: &str) -> Report {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir: PathBuf = std::env::temp_dir().join(format!(
-        "chauffeur-examiner-{}-{name}",
-        std::process::id()
-    ));
+    let dir: PathBuf =
+        std::env::temp_dir().join(format!("chauffeur-examiner-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     copy_tree(&root.join("scenarios"), &dir);
     let path = dir.join(file);
@@ -51,8 +49,13 @@ fn verify_mutated(name: &str, file: &str, from: &str, to: &str) -> Report {
     let loaded = load_system(&dir.join("systems/cockpit.toml"))
         .unwrap_or_else(|errors| panic!("{name}: the mutated cockpit loads: {errors:?}"));
     let bindings = loaded.bindings.expect("bindings");
-    let report = verify(&loaded.system, &bindings, &VerifyConfig::default(), |_, _| {})
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = verify(
+        &loaded.system,
+        &bindings,
+        &VerifyConfig::default(),
+        |_, _| {},
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
     let _ = std::fs::remove_dir_all(&dir);
     report
 }
@@ -87,6 +90,7 @@ macro_rules! mistakes {
     ($($name:ident: $file:literal, $from:literal => $to:literal, $expect:expr;)*) => {
         $(
             #[test]
+            #[allow(unused_imports)]
             fn $name() {
                 use Expect::*;
                 use ViolationKind::*;
@@ -101,4 +105,9 @@ mistakes! {
     left_foot_on_the_brake: "bindings/cockpit.toml",
         "terminal = \"brake.RFB\"\nlimb = \"right_foot\"" => "terminal = \"brake.RFB\"\nlimb = \"left_foot\"",
         Violation(PedalFoot);
+    // The clutch grammar loses its way up from fully down: every shift needs it, so the
+    // central grammar offers a ShiftUp the clutch refuses.
+    clutch_that_cannot_come_up: "grammars/clutch.cfg",
+        "Down -> ClutchOut 'CUP' 'LFO' S | " => "Down -> ",
+        Refused("ShiftUp");
 }

@@ -4,22 +4,26 @@
 //! driving rules: the model does not integrate an engine or a drivetrain, it knows three things.
 //!
 //! - **Moving off** (stopped → creeping, [`CarConfig::creep_mps`], 10 km/h) happens after a
-//!   tick in which nothing holds the car back and the engine drives it: a gear in, the clutch
-//!   not fully down (at the bite point, or up with the accelerator pressed), the foot brake
-//!   released and the handbrake off. The car moves the way the gear points.
+//!   tick in which nothing holds the car back and the engine drives it through a slipping
+//!   clutch: a gear in, the clutch at the bite point (neither fully up nor fully down), the foot
+//!   brake released and the handbrake off. The car moves the way the gear points. A clutch let
+//!   fully up at a standstill does not move the car off: it stalls the engine (a clutch dump).
 //! - **Driving speed** ([`CarConfig::drive_mps`], 50 km/h, a town's limit): after a tick with
 //!   the clutch fully up, a forward gear and the accelerator pressed. The model does not
 //!   resolve speeds above it; gear and throttle hold the car there. In reverse the car only
 //!   creeps.
 //! - **Braking** decelerates by the foot brake's travel × [`CarConfig::full_brake_mps2`] for the
-//!   tick's duration, so a stop takes time: from 50 km/h at two-thirds brake (5.3 m/s²) about
-//!   2.6 s of ticks with the brake held. Otherwise the car coasts at its speed (engine braking
-//!   and rolling resistance are not modelled: they only lengthen a stop the rules do not time).
+//!   tick's duration, and a braked car slower than [`CarConfig::stopped_below_mps`] stands, so
+//!   a stop takes time: from 50 km/h at two-thirds brake (5.3 m/s²) about 2.5 s of ticks with
+//!   the brake held. Otherwise the car coasts at its speed (engine braking and rolling
+//!   resistance are not modelled: they only lengthen a stop the rules do not time).
 //!
-//! Speeds are kept in millimetres per second, so the state hashes exactly; every figure is a
-//! configuration value, not physics the model derives.
+//! Speeds are kept in micrometres per second, so the state hashes exactly and a short tick's
+//! braking is not lost to rounding; every figure is a configuration value, not physics the
+//! model derives.
 
-use super::MILLI;
+/// Micrometres (per second) in a metre.
+const MICRO: f64 = 1e6;
 
 /// The car's figures.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,6 +38,9 @@ pub struct CarConfig {
     /// is a dry road's limit (tyre friction μ ≈ 0.8); at a third of the travel, 2.7 m/s², the
     /// comfortable stop road design assumes (AASHTO uses 3.4 m/s²).
     pub full_brake_mps2: f64,
+    /// A braked car slower than this stands, m/s (0.5 m/s: at 5 m/s² the last of it goes in a
+    /// tenth of a second, well inside one tick).
+    pub stopped_below_mps: f64,
 }
 
 impl Default for CarConfig {
@@ -42,6 +49,7 @@ impl Default for CarConfig {
             creep_mps: 10.0 / 3.6,
             drive_mps: 50.0 / 3.6,
             full_brake_mps2: 8.0,
+            stopped_below_mps: 0.5,
         }
     }
 }
@@ -64,8 +72,8 @@ pub enum Motion {
     Moving {
         /// Which way.
         direction: Direction,
-        /// How fast, millimetres per second (> 0).
-        speed_mmps: i64,
+        /// How fast, micrometres per second (> 0).
+        speed_umps: i64,
     },
 }
 
@@ -79,7 +87,7 @@ impl Motion {
     pub fn speed_mps(self) -> f64 {
         match self {
             Motion::Stopped => 0.0,
-            Motion::Moving { speed_mmps, .. } => speed_mmps as f64 / MILLI,
+            Motion::Moving { speed_umps, .. } => speed_umps as f64 / MICRO,
         }
     }
 
@@ -131,22 +139,28 @@ pub(super) enum Change {
     Stopped,
 }
 
-/// [`CarConfig`] in the model's fixed point (millimetres, milliseconds), so it hashes with the
-/// state. `as` saturates: an absurd configuration gives absurd figures, never a wrapped sum.
+/// [`CarConfig`] in the model's fixed point (micrometres, milliseconds), so it hashes with the
+/// state. Every figure is made sensible here — `as` saturates (NaN to 0), a negative rate or
+/// speed counts as none, the creep speed is at least 1 µm/s and the driving speed at least the
+/// creep speed — so an absurd configuration gives an absurd car, never a panic, a car that
+/// "moves" at no speed, or a brake that speeds it up.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(super) struct CarLimits {
-    creep_mmps: i64,
-    drive_mmps: i64,
-    full_brake_mmps2: i64,
+    creep_umps: i64,
+    drive_umps: i64,
+    full_brake_umps2: i64,
+    stopped_below_umps: i64,
 }
 
 impl CarLimits {
     pub(super) fn new(config: &CarConfig) -> CarLimits {
-        let milli = |value: f64| (value * MILLI).round() as i64;
+        let micro = |value: f64| ((value * MICRO).round() as i64).max(0);
+        let creep_umps = micro(config.creep_mps).max(1);
         CarLimits {
-            creep_mmps: milli(config.creep_mps),
-            drive_mmps: milli(config.drive_mps),
-            full_brake_mmps2: milli(config.full_brake_mps2),
+            creep_umps,
+            drive_umps: micro(config.drive_mps).max(creep_umps),
+            full_brake_umps2: micro(config.full_brake_mps2),
+            stopped_below_umps: micro(config.stopped_below_mps),
         }
     }
 }
@@ -161,12 +175,12 @@ pub(super) fn advance(
     match motion {
         Motion::Stopped => {
             let held = drive.brake > 0 || drive.handbrake;
-            let driven = !drive.clutch_down && (drive.throttle || !drive.clutch_up);
+            let slipping = !drive.clutch_down && !drive.clutch_up;
             match drive.gear {
-                Some(direction) if !held && driven => (
+                Some(direction) if !held && slipping => (
                     Motion::Moving {
                         direction,
-                        speed_mmps: config.creep_mmps,
+                        speed_umps: config.creep_umps,
                     },
                     Change::MovedOff,
                 ),
@@ -175,37 +189,37 @@ pub(super) fn advance(
         }
         Motion::Moving {
             direction,
-            speed_mmps,
+            speed_umps,
         } => {
             if drive.brake > 0 {
-                // mm/s lost: (travel / 1000) × a [mm/s²] × dt [ms] / 1000.
+                // µm/s lost: (travel / 1000) × a [µm/s²] × dt [ms] / 1000.
                 let lost = drive
                     .brake
-                    .saturating_mul(config.full_brake_mmps2)
+                    .saturating_mul(config.full_brake_umps2)
                     .saturating_mul(dt_ms)
                     / 1_000_000;
-                let left = speed_mmps.saturating_sub(lost);
-                if left <= 0 {
+                let left = speed_umps.saturating_sub(lost);
+                if left < config.stopped_below_umps.max(1) {
                     return (Motion::Stopped, Change::Stopped);
                 }
                 return (
                     Motion::Moving {
                         direction,
-                        speed_mmps: left,
+                        speed_umps: left,
                     },
                     Change::None,
                 );
             }
             let pulls = drive.gear == Some(direction) && drive.clutch_up && drive.throttle;
-            let speed_mmps = match direction {
-                Direction::Forward if pulls => config.drive_mmps,
-                Direction::Backward if pulls => speed_mmps.max(config.creep_mmps),
-                _ => speed_mmps,
+            let speed_umps = match direction {
+                Direction::Forward if pulls => config.drive_umps,
+                Direction::Backward if pulls => speed_umps.max(config.creep_umps),
+                _ => speed_umps,
             };
             (
                 Motion::Moving {
                     direction,
-                    speed_mmps,
+                    speed_umps,
                 },
                 Change::None,
             )
@@ -217,7 +231,7 @@ pub(super) fn advance(
 pub(super) fn band(motion: Motion, config: &CarLimits) -> SpeedBand {
     match motion {
         Motion::Stopped => SpeedBand::Stopped,
-        Motion::Moving { speed_mmps, .. } if speed_mmps <= config.creep_mmps => SpeedBand::Creeping,
+        Motion::Moving { speed_umps, .. } if speed_umps <= config.creep_umps => SpeedBand::Creeping,
         Motion::Moving { .. } => SpeedBand::Driving,
     }
 }

@@ -26,12 +26,14 @@ pub(super) struct TaskProgress {
     target_mdeg: i64,
     lane_change: Option<Side>,
     ends_parked: bool,
-    /// A lane change's first steer: `true` to the left.
-    first_steer_left: Option<bool>,
-    /// ∫(θ − θ₀) dt over the task, millidegree-milliseconds (trapezoids over the ticks).
+    /// ∫(θ − θ₀) dt over the task, millidegree-milliseconds (trapezoids over the ticks): the
+    /// car's heading change, up to a factor.
     angle_integral: i64,
     /// ∫|θ − θ₀| dt, the same units.
     angle_abs_integral: i64,
+    /// ∫∫(θ − θ₀) dt dt, millidegree-millisecond² (trapezoids of the heading): the car's
+    /// sideways displacement, up to a factor; its sign says which lane the car ends in.
+    offset_integral: i128,
 }
 
 /// What the rules need of the state before a tick.
@@ -61,19 +63,32 @@ const END_STOP: i64 = 2;
 
 const HANDS: [Limb; 2] = [Limb::LeftHand, Limb::RightHand];
 
-/// The terminal a rule blames: the first of the tick's terminals that `prefer` picks, else the
-/// tick's first.
-fn blame(tick: &[&Binding], prefer: impl Fn(&Binding) -> bool) -> String {
-    tick.iter()
-        .find(|b| prefer(b))
+/// The terminal a rule blames: the first of the tick's terminals the first preference picks,
+/// else the second's, and so on; else the tick's first terminal. Preferences go from the
+/// likeliest cause to the least.
+fn blame(tick: &[&Binding], prefer: &[&dyn Fn(&Binding) -> bool]) -> String {
+    prefer
+        .iter()
+        .find_map(|p| tick.iter().find(|b| p(b)))
         .or(tick.first())
         .map_or_else(String::new, |b| b.terminal.clone())
+}
+
+/// A motion of `control`.
+fn moves(control: Control) -> impl Fn(&Binding) -> bool {
+    move |b: &Binding| b.control == control && b.is_motion()
+}
+
+/// Any terminal on `control`.
+fn on(control: Control) -> impl Fn(&Binding) -> bool {
+    move |b: &Binding| b.control == control
 }
 
 fn violation(kind: ViolationKind, terminal: String, message: String) -> Violation {
     Violation {
         kind,
         terminal,
+        task: None,
         message,
     }
 }
@@ -205,11 +220,10 @@ impl CockpitModel {
         let signal_min_ms = self.signal_min_ms;
         if let Some(task) = self.task.as_mut() {
             if let Some(side) = task.lane_change {
-                let turn = tick.iter().find_map(|b| match b.action() {
-                    Some(Action::Turn { arc_deg }) => Some((b, *arc_deg)),
-                    _ => None,
-                });
-                if let Some((turn, arc_deg)) = turn {
+                let turn = tick
+                    .iter()
+                    .find(|b| matches!(b.action(), Some(Action::Turn { .. })));
+                if let Some(turn) = turn {
                     let signal = match side {
                         Side::Left => StalkPosition::Left,
                         Side::Right => StalkPosition::Right,
@@ -234,13 +248,18 @@ impl CockpitModel {
                             },
                         ));
                     }
-                    task.first_steer_left.get_or_insert(arc_deg > 0.0);
                 }
                 let from = before.wheel_mdeg.saturating_sub(task.start_mdeg);
                 let to = self.wheel_mdeg.saturating_sub(task.start_mdeg);
+                let heading_before = task.angle_integral;
                 task.angle_integral = task
                     .angle_integral
                     .saturating_add(from.saturating_add(to).saturating_mul(dt_ms) / 2);
+                task.offset_integral = task.offset_integral.saturating_add(
+                    (i128::from(heading_before) + i128::from(task.angle_integral))
+                        * i128::from(dt_ms)
+                        / 2,
+                );
                 task.angle_abs_integral = task.angle_abs_integral.saturating_add(
                     from.saturating_abs()
                         .saturating_add(to.saturating_abs())
@@ -276,7 +295,14 @@ impl CockpitModel {
         if change == Change::MovedOff && !matches!(gear, Gear::First | Gear::Reverse) {
             out.push(violation(
                 ViolationKind::WrongGearToMoveOff,
-                blame(tick, |b| b.control != Control::Wheel),
+                blame(
+                    tick,
+                    &[
+                        &moves(Control::Handbrake),
+                        &moves(Control::Brake),
+                        &moves(Control::Clutch),
+                    ],
+                ),
                 format!("the car moves off in gear {}", gear.as_str()),
             ));
         }
@@ -295,32 +321,40 @@ impl CockpitModel {
         if moving && !through && !before.faults.hands_off_moving {
             out.push(violation(
                 ViolationKind::HandsOffWheel,
-                blame(tick, releases_wheel),
+                blame(tick, &[&releases_wheel]),
                 "no hand holds the wheel while the car moves".into(),
             ));
         }
 
         // Lasting faults, on the tick that brings them about.
         let after = self.faults();
-        let pedal = |b: &Binding| b.control.is_pedal();
         if after.not_held && !before.faults.not_held {
             out.push(violation(
                 ViolationKind::CarNotHeld,
-                blame(tick, |b| {
-                    matches!(b.control, Control::Brake | Control::Handbrake)
-                }),
+                blame(
+                    tick,
+                    &[
+                        &moves(Control::Brake),
+                        &moves(Control::Handbrake),
+                        &moves(Control::Clutch),
+                        &moves(Control::GearLever),
+                        &on(Control::Brake),
+                    ],
+                ),
                 "the car stands with nothing holding it: no brake, no handbrake, no gear with the clutch up".into(),
             ));
         }
         if after.stall && !before.faults.stall {
             out.push(violation(
                 ViolationKind::Stall,
-                blame(tick, |b| {
-                    matches!(
-                        b.control,
-                        Control::Clutch | Control::GearLever | Control::Brake
-                    )
-                }),
+                blame(
+                    tick,
+                    &[
+                        &moves(Control::Clutch),
+                        &moves(Control::GearLever),
+                        &moves(Control::Brake),
+                    ],
+                ),
                 format!(
                     "the car stands in gear {} with the clutch up: the engine stalls",
                     gear.as_str()
@@ -330,14 +364,29 @@ impl CockpitModel {
         if after.handbrake_moving && !before.faults.handbrake_moving {
             out.push(violation(
                 ViolationKind::HandbrakeWhileMoving,
-                blame(tick, |b| b.control == Control::Handbrake || pedal(b)),
+                blame(
+                    tick,
+                    &[
+                        &moves(Control::Handbrake),
+                        &moves(Control::Brake),
+                        &moves(Control::Clutch),
+                    ],
+                ),
                 "the car moves with the handbrake on".into(),
             ));
         }
         if after.brake_with_accelerator && !before.faults.brake_with_accelerator {
             out.push(violation(
                 ViolationKind::BrakeWithAccelerator,
-                blame(tick, pedal),
+                blame(
+                    tick,
+                    &[
+                        &moves(Control::Accelerator),
+                        &moves(Control::Brake),
+                        &on(Control::Accelerator),
+                        &on(Control::Brake),
+                    ],
+                ),
                 "the brake and the accelerator are pressed together".into(),
             ));
         }
@@ -356,9 +405,9 @@ impl CockpitModel {
             target_mdeg,
             lane_change: intent.lane_change,
             ends_parked: intent.ends_parked,
-            first_steer_left: None,
             angle_integral: 0,
             angle_abs_integral: 0,
+            offset_integral: 0,
         });
     }
 
@@ -397,13 +446,21 @@ impl CockpitModel {
                     ),
                 ));
             }
-            let problem = match task.first_steer_left {
-                None => Some("it does not steer".to_string()),
-                Some(left) if left != (side == Side::Left) => Some(format!(
-                    "its first steer goes {}, away from the new lane",
-                    if left { "left" } else { "right" }
+            let toward = match side {
+                Side::Left => task.offset_integral > 0,
+                Side::Right => task.offset_integral < 0,
+            };
+            let problem = match (task.angle_abs_integral, toward) {
+                (0, _) => Some("it does not steer".to_string()),
+                (_, false) => Some(format!(
+                    "its steering takes the car {}, away from the new lane",
+                    if task.offset_integral > 0 {
+                        "left"
+                    } else {
+                        "right"
+                    }
                 )),
-                Some(_) => {
+                (_, true) => {
                     // |∫θ| ≤ tolerance × ∫|θ|, in permille; i128 cannot overflow here.
                     let net = i128::from(task.angle_integral).abs() * 1000;
                     let allowed = i128::from(task.angle_abs_integral)
@@ -437,6 +494,20 @@ impl CockpitModel {
                 } else {
                     "the task ends with the handbrake off, not parked".into()
                 },
+            ));
+        }
+        if !self.motion.is_moving()
+            && self.gear() != Gear::Neutral
+            && !self.clutch_up()
+            && !self.clutch_down()
+        {
+            out.push(violation(
+                ViolationKind::Stall,
+                at(),
+                format!(
+                    "the task ends standing in gear {} on the bite point: the engine stalls unless the car moves off",
+                    self.gear().as_str()
+                ),
             ));
         }
         if self.motion.is_moving() && !self.clutch_up() && !self.clutch_down() {

@@ -72,8 +72,9 @@ pub struct ModelConfig {
     pub hand_reach_deg: f64,
     /// The car's speeds and braking.
     pub car: CarConfig,
-    /// How long a lane change's signal must be on before it steers, seconds (two seconds of
-    /// warning, the figure the UK Highway Code's two-second rule and most driving schools use).
+    /// How long a lane change's signal must be on before it steers, seconds: two seconds are
+    /// two to four flashes (UN ECE R48 asks 90 ± 30 flashes a minute), warning enough for the
+    /// driver behind.
     pub signal_min_s: f64,
     /// How far a lane change's steering may be from an S-curve: |∫θ dt| at most this fraction
     /// of ∫|θ| dt.
@@ -157,16 +158,17 @@ impl CockpitModel {
             handbrake_button: false,
             // `as` saturates (NaN to 0): an absurd configuration gives absurd limits, never a
             // wrapped sum (the arithmetic saturates too).
-            wheel_lock_mdeg: milli(config.wheel_lock_deg),
+            // A negative limit counts as none (a negative lock would make clamping panic).
+            wheel_lock_mdeg: milli(config.wheel_lock_deg).max(0),
             clutch_pressed: milli(config.clutch_pressed),
-            hand_reach_mdeg: milli(config.hand_reach_deg),
+            hand_reach_mdeg: milli(config.hand_reach_deg).max(0),
             motion: Motion::Stopped,
             signal_ms: 0,
             task: None,
             car: car::CarLimits::new(&config.car),
-            signal_min_ms: milli(config.signal_min_s),
-            s_curve_tolerance_permille: milli(config.s_curve_tolerance),
-            wheel_intent_tolerance_mdeg: milli(config.wheel_intent_tolerance_deg),
+            signal_min_ms: milli(config.signal_min_s).max(0),
+            s_curve_tolerance_permille: milli(config.s_curve_tolerance).max(0),
+            wheel_intent_tolerance_mdeg: milli(config.wheel_intent_tolerance_deg).max(0),
         }
     }
 
@@ -263,6 +265,7 @@ impl CockpitModel {
             violations.push(Violation {
                 kind,
                 terminal: binding.terminal.clone(),
+                task: None,
                 message,
             })
         };

@@ -81,6 +81,7 @@ fn a_limb_conflict_is_reported_exactly() {
         [Violation {
             kind: ViolationKind::LimbOnTwoControls,
             terminal: "lever.PLV".into(),
+            task: None,
             message: "right_hand grabs the gear_lever while it holds the wheel".into(),
         }]
     );
@@ -271,6 +272,29 @@ fn hands_move_with_the_rim_and_cannot_be_carried_beyond_their_reach() {
         "left_hand would be carried 135.0° round the rim from where it grabbed, beyond its reach of 120.0°"
     );
     assert_eq!(model.hand_rim_angle_deg(Limb::RightHand), None);
+}
+
+#[test]
+fn negative_and_nan_limits_count_as_none_and_never_panic() {
+    let config = ModelConfig {
+        wheel_lock_deg: -5.0,
+        hand_reach_deg: f64::NAN,
+        car: CarConfig {
+            creep_mps: -1.0,
+            drive_mps: f64::NAN,
+            full_brake_mps2: -8.0,
+            stopped_below_mps: f64::NEG_INFINITY,
+        },
+        signal_min_s: -2.0,
+        ..ModelConfig::default()
+    };
+    let mut model = CockpitModel::new(config);
+    let pl1 = grab("wheel.PL1", Limb::LeftHand, Control::Wheel);
+    let lwl = turn("wheel.LWL", Limb::LeftHand, 15.0);
+    model.apply_tick(&[&pl1]);
+    // A lock of none: every turn is beyond it, and the wheel stays straight.
+    assert_eq!(model.apply_tick(&[&lwl])[0].kind, ViolationKind::OutOfRange);
+    assert_eq!(model.wheel_angle_deg(), 0.0);
 }
 
 #[test]

@@ -322,6 +322,17 @@ fn every_driving_rule_fires_where_it_should_and_only_there() {
             ],
         ),
         (
+            "a clutch dump: let fully up at a standstill, it stalls instead of moving off",
+            "",
+            &keep,
+            "wheel.PL1 brake.RFB clutch.LFC | wheel.PR1 brake.BP clutch.CDN | wheel.RR | lever.PLV \
+             | lever.X12 | lever.NF | lever.RLV | wheel.PR1 | brake.BE | brake.BFO \
+             | accelerator.RFA | accelerator.AP | wheel.RR | handbrake.PHB | handbrake.HBB \
+             | handbrake.HBD clutch.CUP"
+                .into(),
+            vec![("clutch.CUP", Stall)],
+        ),
+        (
             "reverse selected while moving forward",
             START_OFF,
             &keep,
@@ -511,7 +522,11 @@ fn the_car_moves_off_drives_and_brakes_to_a_stop_at_the_configured_rates() {
     // Up to the handbrake's release the car stands; it creeps at the bite point; drives with
     // the clutch up.
     let (to_bite, rest) = START_OFF.split_at(START_OFF.find("| handbrake.HBD").unwrap());
-    assert_eq!(run_task(&mut model, &words, &keep, to_bite), vec![]);
+    // Cut here, the task ends standing in gear on the bite point (a stall unless it moves off).
+    assert_eq!(
+        run_task(&mut model, &words, &keep, to_bite),
+        vec![("handbrake.HBB".to_string(), ViolationKind::Stall)]
+    );
     assert_eq!(model.motion(), Motion::Stopped);
     let (release, clutch_up) = rest.split_at(rest.find("| clutch.CUP").unwrap());
     // Cut here, the task ends on the bite point while the car creeps.
@@ -519,39 +534,59 @@ fn the_car_moves_off_drives_and_brakes_to_a_stop_at_the_configured_rates() {
         run_task(&mut model, &words, &keep, release),
         vec![("wheel.PR1".to_string(), ViolationKind::ClutchRiding)]
     );
-    assert_eq!(
-        model.motion(),
-        Motion::Moving {
-            direction: Direction::Forward,
-            speed_mmps: 2778
-        }
-    );
+    let forward = |speed_umps| Motion::Moving {
+        direction: Direction::Forward,
+        speed_umps,
+    };
+    assert_eq!(model.motion(), forward(2_777_778));
     assert_eq!(model.speed_band(), SpeedBand::Creeping);
     assert_eq!(run_task(&mut model, &words, &keep, clutch_up), vec![]);
-    assert_eq!(model.motion().speed_mps(), 13.889);
+    assert_eq!(model.motion(), forward(13_888_889));
     assert_eq!(model.speed_band(), SpeedBand::Driving);
-    // Brake at two-thirds: 0.3332 × 2 × 8 m/s² = 5.331 m/s², 13.889 m/s gone in 2.605 s.
+    // Braking by travel × 8 m/s² over each tick's duration: a third (0.333) is 2.664 m/s²,
+    // two thirds (0.666) 5.328 m/s².
     let prepare = "accelerator.AE | accelerator.AFO | brake.RFB | brake.BP clutch.LFC | brake.BP";
     assert_eq!(run_task(&mut model, &words, &keep, prepare), vec![]);
-    // 0.6 s at a third (the grab tick is the clutch's: 2.666 m/s²), 0.4 s at two-thirds.
-    let after_prepare = 13889 - 2666 * 6 / 10 - 5332 * 4 / 10;
-    assert!(
-        (model.motion().speed_mps() * 1000.0 - after_prepare as f64).abs() <= 2.0,
-        "{:?}",
-        model.motion()
-    );
+    // 0.6 s at a third (the tick lasts as long as the clutch's grab), 0.4 s at two thirds.
+    assert_eq!(model.motion(), forward(13_888_889 - 1_598_400 - 2_131_200));
     assert_eq!(
         run_task(&mut model, &words, &keep, "clutch.CDN | brake.BH"),
         vec![]
     );
-    assert!(
-        model.motion().is_moving(),
-        "1.5 s at 5.3 m/s² leaves 2.6 m/s"
-    );
+    // 0.5 s and 1.0 s more at two thirds: 2.167 m/s left.
+    assert_eq!(model.motion(), forward(10_159_289 - 2_664_000 - 5_328_000));
     assert_eq!(run_task(&mut model, &words, &keep, "brake.BH"), vec![]);
     assert_eq!(model.motion(), Motion::Stopped);
     // Held by the brake, in first with the clutch down: no rule fires.
     assert_eq!(model.gear(), Gear::First);
+}
+
+#[test]
+fn a_lane_change_is_judged_by_where_the_car_ends_up_sideways() {
+    let words = vocabulary();
+    let lane_left = TaskIntent {
+        lane_change: Some(Side::Left),
+        ..TaskIntent::default()
+    };
+    let mut model = CockpitModel::default();
+    run_task(&mut model, &words, &TaskIntent::default(), START_OFF);
+    // The left lane change's S-curve mirrored: heading back to where it was, but the car one
+    // lane to the right.
+    let mirrored = LANE_LEFT
+        .replace("RWL", "TMP")
+        .replace("RWR", "RWL")
+        .replace("TMP", "RWR");
+    model.begin_task(&lane_left);
+    for tick in mirrored.split('|') {
+        let bound: Vec<&Binding> = tick.split_whitespace().map(|n| &words[n]).collect();
+        assert_eq!(model.apply_tick(&bound), vec![], "{tick}");
+    }
+    let violations = model.end_task("wheel.PL1");
+    assert_eq!(violations.len(), 1, "{violations:?}");
+    assert_eq!(
+        violations[0].message,
+        "the lane change to the left is not an S-curve: its steering takes the car right, away from the new lane"
+    );
 }
 
 #[test]

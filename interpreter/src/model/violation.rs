@@ -19,7 +19,7 @@ pub enum ViolationKind {
     /// Limbs on one control that do not move it together: a holder left out of the motion, or
     /// movers that disagree on the displacement.
     Unsynchronized,
-    // The driving rules (docs/bindings-file.md has the table, with why a driver keeps each).
+    // The driving rules (docs/driving-rules.md has the table, with why a driver keeps each).
     /// The car moves during a tick in which no hand holds the wheel (a release counts at once,
     /// a grab once its tick is over).
     HandsOffWheel,
@@ -118,8 +118,12 @@ impl ViolationKind {
 pub struct Violation {
     /// What kind.
     pub kind: ViolationKind,
-    /// The terminal that caused it.
+    /// The terminal that caused it (for a rule judged at a task's end, the task's last
+    /// terminal).
     pub terminal: String,
+    /// For a rule judged at a task's end, the planner command (`None` for a tick's violations
+    /// and at end of input): two tasks that end on the same terminal are told apart.
+    pub task: Option<String>,
     /// What happened, in words.
     pub message: String,
 }
