@@ -1,7 +1,8 @@
 //! The scenario streams (`scenarios/streams/*.txt`) through the whole cockpit system, as
 //! `chauffeur generate` prints them for a fixed seed: the exact dispatched commands, terminals,
 //! ticks, durations and car states are snapshots in `tests/snapshots/`, the model must report
-//! nothing, and each stream leaves the car as it means to (driving, or stopped and complete).
+//! nothing, and each stream ends as a drive must: the car stopped and parked (the model judges
+//! end of input so), every grammar complete.
 //! Run with `UPDATE_SNAPSHOTS=1` to rewrite the snapshots after an intended change, then review
 //! the diff.
 
@@ -29,28 +30,15 @@ fn run_stream(name: &str) -> String {
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
-/// How a stream leaves the car, from its end-of-input line.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Ends {
-    /// Moving at driving speed; the input could go on (not complete).
-    Driving,
-    /// Standing, with every grammar able to finish.
-    StoppedComplete,
-}
-
-fn check(name: &str, ends: Ends) {
+fn check(name: &str) {
     let got = run_stream(name);
     let end: serde_json::Value = got
         .lines()
         .last()
         .and_then(|line| serde_json::from_str(line).ok())
         .expect("an end-of-input line");
-    let (band, complete) = match ends {
-        Ends::Driving => ("driving", false),
-        Ends::StoppedComplete => ("stopped", true),
-    };
-    assert_eq!(end["car"]["band"], band, "{name}: {end}");
-    assert_eq!(end["complete"], complete, "{name}: {end}");
+    assert_eq!(end["car"]["band"], "stopped", "{name}: {end}");
+    assert_eq!(end["complete"], true, "{name}: {end}");
     for line in got.lines() {
         let value: serde_json::Value = serde_json::from_str(line).expect("json line");
         assert!(
@@ -94,25 +82,25 @@ fn check(name: &str, ends: Ends) {
 
 #[test]
 fn start_off() {
-    check("start_off", Ends::Driving);
+    check("start_off");
 }
 
 #[test]
 fn lane_change() {
-    check("lane_change", Ends::Driving);
+    check("lane_change");
 }
 
 #[test]
 fn parking() {
-    check("parking", Ends::StoppedComplete);
+    check("parking");
 }
 
 #[test]
 fn emergency_stop() {
-    check("emergency_stop", Ends::StoppedComplete);
+    check("emergency_stop");
 }
 
 #[test]
 fn stop_and_go() {
-    check("stop_and_go", Ends::StoppedComplete);
+    check("stop_and_go");
 }
