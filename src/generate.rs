@@ -512,7 +512,8 @@ fn refereed_record<'a>(
     system: &chauffeur_grammar::system::System,
     (ticks, violations, motion, band): &'a (Vec<Tick>, Vec<Violation>, Motion, SpeedBand),
 ) -> Refereed<'a> {
-    let seconds: f64 = ticks.iter().map(|t| t.duration_s).sum();
+    // A fold from +0.0: an empty sum of floats is -0.0, which would print as such.
+    let seconds = ticks.iter().fold(0.0, |sum, t| sum + t.duration_s);
     Refereed {
         ticks: ticks
             .iter()

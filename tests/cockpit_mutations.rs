@@ -8,7 +8,7 @@
 //! variant may have far more states (its mistakes multiply them), and a violation found before
 //! the bound is as real as one found by an exhaustive search.
 
-use chauffeur_interpreter::{load_system, verify, VerifyConfig, ViolationKind};
+use chauffeur_interpreter::{load_system, verify, Report, VerifyConfig, ViolationKind};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -38,7 +38,7 @@ fn mutated_cockpit(case: &str, file: &str, from: &str, to: &str) -> PathBuf {
     dir
 }
 
-fn kinds_found(dir: &Path) -> Vec<ViolationKind> {
+fn report_of(dir: &Path) -> Report {
     let loaded = load_system(&dir.join("systems/cockpit.toml"))
         .unwrap_or_else(|errors| panic!("{errors:?}"));
     let bindings = loaded.bindings.expect("bindings");
@@ -46,17 +46,38 @@ fn kinds_found(dir: &Path) -> Vec<ViolationKind> {
         max_states: 4000,
         ..VerifyConfig::default()
     };
-    let report = verify(&loaded.system, &bindings, &config, |_, _| {}).expect("verify");
-    report.violations.iter().map(|f| f.violation.kind).collect()
+    verify(&loaded.system, &bindings, &config, |_, _| {}).expect("verify")
 }
 
 fn assert_caught(case: &str, file: &str, from: &str, to: &str, kind: ViolationKind) {
     let dir = mutated_cockpit(case, file, from, to);
-    let kinds = kinds_found(&dir);
+    let report = report_of(&dir);
     let _ = fs::remove_dir_all(&dir);
+    let kinds: Vec<ViolationKind> = report.violations.iter().map(|f| f.violation.kind).collect();
     assert!(
         kinds.contains(&kind),
         "{case}: expected {kind:?}, found {kinds:?}"
+    );
+}
+
+/// The mistake makes the central grammar offer `task` where a component refuses it.
+fn assert_refused(case: &str, file: &str, from: &str, to: &str, task: &str) {
+    let dir = mutated_cockpit(case, file, from, to);
+    let report = report_of(&dir);
+    let _ = fs::remove_dir_all(&dir);
+    assert!(
+        report.refusals.iter().any(|r| r.task == task),
+        "{case}: expected {task} refused, found refusals {:?} and violations {:?}",
+        report
+            .refusals
+            .iter()
+            .map(|r| (r.task.as_str(), r.command.as_str()))
+            .collect::<Vec<_>>(),
+        report
+            .violations
+            .iter()
+            .map(|f| f.violation.kind)
+            .collect::<Vec<_>>()
     );
 }
 
@@ -193,5 +214,106 @@ fn an_emergency_stop_that_turns_the_wheel() {
         "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'WorkWithLever'",
         "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'wheel.ToLeft' 'wheel.Break' 'WorkWithLever'",
         ViolationKind::WheelNotAsIntended,
+    );
+}
+
+#[test]
+fn a_shift_up_without_the_clutch_is_refused_not_silent() {
+    // The clutch is up when the shift asks it out: the clutch refuses, and verify says so.
+    assert_refused(
+        "shift_no_clutch",
+        CENTRAL,
+        "'accelerator.Lift' 'clutch.ClutchIn' 'WorkWithLever' 'lever.Up'",
+        "'accelerator.Lift' 'WorkWithLever' 'lever.Up'",
+        "ShiftUp",
+    );
+}
+
+#[test]
+fn a_clutch_that_cannot_come_up_refuses_every_shift() {
+    assert_refused(
+        "clutch_stuck",
+        "grammars/clutch.cfg",
+        "Down -> ClutchOut 'CUP' 'LFO' S | ",
+        "Down -> ",
+        "ShiftUp",
+    );
+}
+
+#[test]
+fn a_stop_that_selects_neutral_before_the_car_stands() {
+    assert_caught(
+        "stop_no_holds",
+        CENTRAL,
+        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        "'clutch.ClutchIn' 'WorkWithLever' 'lever.ToN'",
+        ViolationKind::CoastingInNeutral,
+    );
+}
+
+#[test]
+fn reverse_selected_while_moving() {
+    assert_caught(
+        "reverse",
+        CENTRAL,
+        "'lever.Down'",
+        "'lever.ToR'",
+        ViolationKind::GearAgainstTravel,
+    );
+}
+
+#[test]
+fn the_handbrake_pulled_while_braking_to_a_stop() {
+    assert_caught(
+        "handbrake_moving",
+        CENTRAL,
+        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        "'clutch.ClutchIn' 'WorkWithHandbrake' 'handbrake.Engage' 'StopWorkWithHandbrake' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        ViolationKind::HandbrakeWhileMoving,
+    );
+}
+
+#[test]
+fn moving_off_with_the_handbrake_on_stalls() {
+    // The car never moves; the clutch comes up in first at a standstill.
+    assert_caught(
+        "handbrake_on",
+        CENTRAL,
+        "'clutch.ClutchBite' 'WorkWithHandbrake' 'handbrake.Disengage' 'StopWorkWithHandbrake' 'clutch.ClutchOut'",
+        "'clutch.ClutchBite' 'clutch.ClutchOut'",
+        ViolationKind::Stall,
+    );
+}
+
+#[test]
+fn starting_off_on_the_bite_point_rides_the_clutch() {
+    assert_caught(
+        "ride",
+        CENTRAL,
+        "'StopWorkWithHandbrake' 'clutch.ClutchOut' StartOff",
+        "'StopWorkWithHandbrake' StartOff",
+        ViolationKind::ClutchRiding,
+    );
+}
+
+#[test]
+fn the_left_foot_put_on_the_brake() {
+    assert_caught(
+        "left_foot_brake",
+        "bindings/cockpit.toml",
+        "terminal = \"brake.RFB\"\nlimb = \"right_foot\"",
+        "terminal = \"brake.RFB\"\nlimb = \"left_foot\"",
+        ViolationKind::PedalFoot,
+    );
+}
+
+#[test]
+fn the_left_foot_put_on_the_accelerator() {
+    assert_caught(
+        "left_foot_accelerator",
+        "bindings/cockpit.toml",
+        "terminal = \"accelerator.RFA\"\nlimb = \"right_foot\"",
+        "terminal = \"accelerator.RFA\"\nlimb = \"left_foot\"",
+        ViolationKind::PedalFoot,
     );
 }

@@ -14,7 +14,9 @@
 use super::car::{advance, Change, Direction, Drive, Motion};
 use super::controls::milli;
 use super::{CockpitModel, Hold, Violation, ViolationKind};
-use crate::action::{Action, Binding, Control, Gear, Limb, StalkPosition};
+use crate::action::{
+    Action, Binding, Control, Gear, HandbrakeMove, LeverMove, Limb, StalkPosition,
+};
 use crate::task::{Side, TaskIntent, WheelIntent};
 
 /// What a running task has recorded, for the judgement at its end.
@@ -34,6 +36,9 @@ pub(super) struct TaskProgress {
     /// ∫∫(θ − θ₀) dt dt, millidegree-millisecond² (trapezoids of the heading): the car's
     /// sideways displacement, up to a factor; its sign says which lane the car ends in.
     offset_integral: i128,
+    /// The lever went out of gear while the car moved (a shift passes through neutral; a task
+    /// that leaves it there has the car coast).
+    neutral_while_moving: bool,
 }
 
 /// What the rules need of the state before a tick.
@@ -186,6 +191,13 @@ impl CockpitModel {
             .iter()
             .find(|b| b.control == Control::GearLever && b.is_motion())
         {
+            if matches!(lever.action(), Some(Action::Lever(LeverMove::NeutralPlane)))
+                && before.motion.is_moving()
+            {
+                if let Some(task) = self.task.as_mut() {
+                    task.neutral_while_moving = true;
+                }
+            }
             if before.throttle || self.travel[0] > 0 {
                 out.push(violation(
                     ViolationKind::ThrottleDuringShift,
@@ -361,7 +373,12 @@ impl CockpitModel {
                 ),
             ));
         }
-        if after.handbrake_moving && !before.faults.handbrake_moving {
+        // Pulled while rolling counts even when the car stands by the tick's end.
+        let pulled_rolling = before.motion.is_moving()
+            && tick
+                .iter()
+                .any(|b| matches!(b.action(), Some(Action::Handbrake(HandbrakeMove::Up))));
+        if (after.handbrake_moving && !before.faults.handbrake_moving) || pulled_rolling {
             out.push(violation(
                 ViolationKind::HandbrakeWhileMoving,
                 blame(
@@ -408,6 +425,7 @@ impl CockpitModel {
             angle_integral: 0,
             angle_abs_integral: 0,
             offset_integral: 0,
+            neutral_while_moving: false,
         });
     }
 
@@ -508,6 +526,13 @@ impl CockpitModel {
                     "the task ends standing in gear {} on the bite point: the engine stalls unless the car moves off",
                     self.gear().as_str()
                 ),
+            ));
+        }
+        if task.neutral_while_moving && self.gear() == Gear::Neutral {
+            out.push(violation(
+                ViolationKind::CoastingInNeutral,
+                at(),
+                "the task takes the lever out of gear while the car moves and leaves it in neutral (coasting)".into(),
             ));
         }
         if self.motion.is_moving() && !self.clutch_up() && !self.clutch_down() {

@@ -342,6 +342,33 @@ fn every_driving_rule_fires_where_it_should_and_only_there() {
             vec![("lever.NB", GearAgainstTravel)],
         ),
         (
+            "neutral selected while moving, and left there",
+            START_OFF,
+            &keep,
+            "accelerator.AE | wheel.RR clutch.LFC | lever.PLV clutch.CDN | lever.GN | lever.RLV \
+             | wheel.PR1"
+                .into(),
+            vec![("wheel.PR1", CoastingInNeutral)],
+        ),
+        (
+            "a shift passes through neutral and is no coasting",
+            START_OFF,
+            &keep,
+            "accelerator.AE | wheel.RR clutch.LFC | lever.PLV clutch.CDN | lever.GN | lever.NB \
+             | lever.RLV | wheel.PR1 | clutch.CUP"
+                .into(),
+            vec![],
+        ),
+        (
+            "the handbrake pulled in the last of a stop (the car stands by the tick's end)",
+            START_OFF,
+            &keep,
+            "accelerator.AE | accelerator.AFO | brake.RFB | brake.BP clutch.LFC | brake.BP \
+             | clutch.CDN | wheel.RR | handbrake.PHB | handbrake.HBU"
+                .into(),
+            vec![("handbrake.HBU", HandbrakeWhileMoving)],
+        ),
+        (
             "the handbrake pulled while moving",
             START_OFF,
             &keep,
@@ -377,7 +404,11 @@ fn every_driving_rule_fires_where_it_should_and_only_there() {
             START_OFF,
             &keep,
             "wheel.RR clutch.LFC | lever.PLV clutch.CDN | lever.GN".into(),
-            vec![("lever.GN", ThrottleDuringShift)],
+            // The task ends there, in neutral at speed: coasting too.
+            vec![
+                ("lever.GN", ThrottleDuringShift),
+                ("lever.GN", CoastingInNeutral),
+            ],
         ),
         (
             "a driver's lane change",

@@ -55,6 +55,9 @@ pub enum ViolationKind {
     NotParked,
     /// A task ends with the car moving and the clutch partly down (riding the clutch).
     ClutchRiding,
+    /// A task takes the lever out of gear while the car moves and leaves it in neutral
+    /// (coasting: neutral belongs after the car has stopped).
+    CoastingInNeutral,
 }
 
 impl ViolationKind {
@@ -83,11 +86,12 @@ impl ViolationKind {
             ViolationKind::WheelNotAsIntended => "wheel_not_as_intended",
             ViolationKind::NotParked => "not_parked",
             ViolationKind::ClutchRiding => "clutch_riding",
+            ViolationKind::CoastingInNeutral => "coasting_in_neutral",
         }
     }
 
     /// Every kind, in declaration order.
-    pub const ALL: [ViolationKind; 22] = [
+    pub const ALL: [ViolationKind; 23] = [
         ViolationKind::AlreadyHolding,
         ViolationKind::LimbOnTwoControls,
         ViolationKind::NotHolding,
@@ -110,6 +114,7 @@ impl ViolationKind {
         ViolationKind::WheelNotAsIntended,
         ViolationKind::NotParked,
         ViolationKind::ClutchRiding,
+        ViolationKind::CoastingInNeutral,
     ];
 }
 
