@@ -24,8 +24,10 @@
 pub mod action;
 pub mod binding;
 pub mod diagnostic;
+pub mod exec;
 pub mod load;
 pub mod model;
+pub mod plant;
 pub mod referee;
 pub mod schedule;
 pub mod task;
@@ -36,8 +38,10 @@ pub use action::{
     StalkPosition,
 };
 pub use binding::{load_bindings, BindingSet};
+pub use exec::{execute, ExecConfig, ExecReport, Fault, FaultKind, Plan, PlannedTask, Timing};
 pub use load::{bindings_of, load_system, LoadErrors, LoadedSystem};
 pub use model::{CockpitModel, ModelConfig, RimGrip, Violation, ViolationKind};
+pub use plant::{KinematicConfig, KinematicPlant, Plant};
 pub use referee::Referee;
 pub use schedule::{schedule, SyncGroup, Tick};
 pub use task::{Side, TaskIntent, WheelIntent};

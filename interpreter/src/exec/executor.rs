@@ -1,0 +1,402 @@
+//! The executor: runs a [`Plan`] on a [`Plant`] one control period at a time, in either
+//! timing, and compares the plant with the discrete model as it goes.
+//!
+//! - [`Timing::Ticks`], the paper's synchronous interpreter: a tick's units start together
+//!   once every unit of the tick before has finished; a tick lasts as long as its longest
+//!   action.
+//! - [`Timing::Async`]: each unit starts as soon as every unit it must follow
+//!   ([`Plan::must_follow`]) has finished, so each limb works through its own queue; a
+//!   synchronized group is one unit (it starts and ends together); barriers wait for
+//!   everything before them and hold back everything after.
+//!
+//! Model against plant: in tick timing after every tick, everything (what each limb holds,
+//! the wheel within `wheel_tolerance_deg`, pedal travels within `travel_tolerance`, the gear,
+//! the stalk, the handbrake); in async timing after every unit, what its limbs hold and — once
+//! every unit of its tick on that control has finished — its control. A disagreement is a
+//! [`FaultKind::Disagreement`]. The first fault stops the run.
+
+use super::fault::{Fault, FaultKind, Mismatch};
+use super::module::{Module, Status};
+use super::plan::Plan;
+use crate::action::{Control, Limb};
+use crate::binding::BindingSet;
+use crate::model::{CockpitModel, Hold};
+use crate::plant::{Plant, PlantEvent};
+
+/// How the units of a plan are timed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Timing {
+    /// Tick after tick.
+    Ticks,
+    /// Each limb its own queue, within the schedule's partial order.
+    Async,
+}
+
+/// The executor's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecConfig {
+    /// The timing.
+    pub timing: Timing,
+    /// The control period, s (100 Hz).
+    pub control_period_s: f64,
+    /// How far the wheel may be from the model's angle, degrees.
+    pub wheel_tolerance_deg: f64,
+    /// How far a pedal may be from the model's travel, fraction of full travel.
+    pub travel_tolerance: f64,
+}
+
+impl Default for ExecConfig {
+    fn default() -> ExecConfig {
+        ExecConfig {
+            timing: Timing::Async,
+            control_period_s: 0.01,
+            wheel_tolerance_deg: 2.0,
+            travel_tolerance: 0.05,
+        }
+    }
+}
+
+/// One unit as it ran.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecutedUnit {
+    /// Its index in the plan's units.
+    pub unit: usize,
+    /// Its terminals' names, `+`-joined.
+    pub action: String,
+    /// When it started, s.
+    pub start_s: f64,
+    /// When it finished, s.
+    pub end_s: f64,
+    /// Its planned duration, s.
+    pub planned_s: f64,
+}
+
+/// What a turn measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnFigures {
+    /// Turns run.
+    pub n_turns: usize,
+    /// Synchronized (two-hand) turns among them.
+    pub n_group_turns: usize,
+    /// The largest difference between two hands' arc progress in any group, degrees.
+    pub max_arc_progress_difference_deg: f64,
+    /// The largest difference between any turn's reference and the sensed wheel, degrees.
+    pub max_tracking_error_deg: f64,
+}
+
+/// What a run did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecReport {
+    /// Every unit that finished, in the order they finished.
+    pub executed: Vec<ExecutedUnit>,
+    /// The faults (at most one: the first stops the run).
+    pub faults: Vec<Fault>,
+    /// When the run began and ended, s (plant time).
+    pub start_s: f64,
+    /// When the run ended, s.
+    pub end_s: f64,
+    /// Model-against-plant comparisons made.
+    pub n_comparisons: usize,
+    /// The turns' figures.
+    pub turns: TurnFigures,
+}
+
+impl ExecReport {
+    /// Simulated time the run took, s.
+    pub fn duration_s(&self) -> f64 {
+        self.end_s - self.start_s
+    }
+}
+
+enum State {
+    Pending,
+    Running { module: Module, start_s: f64 },
+    Done,
+}
+
+/// The terminals' names of a unit, `+`-joined.
+fn unit_name(plan: &Plan, bindings: &BindingSet, unit: usize) -> String {
+    let names: Vec<&str> = plan.units()[unit]
+        .terminals
+        .iter()
+        .map(|&t| bindings.get(t).terminal.as_str())
+        .collect();
+    names.join("+")
+}
+
+/// Compares what `limbs` hold and `controls`' positions with the model.
+fn compare(
+    plant: &dyn Plant,
+    model: &CockpitModel,
+    limbs: &[Limb],
+    controls: &[Control],
+    config: &ExecConfig,
+) -> Option<Mismatch> {
+    for &limb in limbs {
+        let expected = match model.hold(limb) {
+            Hold::Free => None,
+            Hold::On { control, .. } => Some(*control),
+        };
+        let measured = plant.grasp(limb).control();
+        if expected != measured {
+            return Some(Mismatch::Hold {
+                limb,
+                expected,
+                measured,
+            });
+        }
+    }
+    let reading = plant.controls();
+    for &control in controls {
+        let mismatch = match control {
+            Control::Wheel => {
+                let (expected_deg, measured_deg) =
+                    (model.wheel_angle_deg(), reading.wheel_angle_rad.to_degrees());
+                ((expected_deg - measured_deg).abs() > config.wheel_tolerance_deg).then_some(
+                    Mismatch::WheelAngle {
+                        expected_deg,
+                        measured_deg,
+                    },
+                )
+            }
+            Control::Accelerator | Control::Brake | Control::Clutch => {
+                let (expected, measured) = (model.travel(control), reading.travel(control));
+                ((expected - measured).abs() > config.travel_tolerance).then_some(
+                    Mismatch::Travel {
+                        control,
+                        expected,
+                        measured,
+                    },
+                )
+            }
+            Control::GearLever => (model.gear() != reading.lever.gear).then_some(Mismatch::Gear {
+                expected: model.gear(),
+                measured: reading.lever.gear,
+            }),
+            Control::Stalk => (Some(model.stalk()) != reading.stalk).then_some(Mismatch::Stalk {
+                expected: model.stalk(),
+                measured: reading.stalk,
+            }),
+            Control::Handbrake => (model.handbrake_on() != reading.handbrake.on).then_some(
+                Mismatch::Handbrake {
+                    expected_on: model.handbrake_on(),
+                    measured_on: reading.handbrake.on,
+                },
+            ),
+        };
+        if mismatch.is_some() {
+            return mismatch;
+        }
+    }
+    None
+}
+
+/// Runs `plan` on `plant` (from its current state) until every unit has finished or the
+/// first fault.
+pub fn execute(
+    plan: &Plan,
+    bindings: &BindingSet,
+    plant: &mut dyn Plant,
+    config: &ExecConfig,
+) -> ExecReport {
+    let units = plan.units();
+    let n = units.len();
+    let waits_for: Vec<Vec<usize>> = (0..n)
+        .map(|later| {
+            (0..later)
+                .filter(|&earlier| match config.timing {
+                    Timing::Ticks => units[earlier].tick < units[later].tick,
+                    Timing::Async => plan.must_follow(later, earlier),
+                })
+                .collect()
+        })
+        .collect();
+    let mut states: Vec<State> = (0..n).map(|_| State::Pending).collect();
+    let mut report = ExecReport {
+        executed: Vec::new(),
+        faults: Vec::new(),
+        start_s: plant.time_s(),
+        end_s: plant.time_s(),
+        n_comparisons: 0,
+        turns: TurnFigures::default(),
+    };
+    let dt = config.control_period_s;
+    let mut n_done = 0;
+    let mut stepped_at: Vec<Option<u64>> = vec![None; n];
+    let mut period: u64 = 0;
+    let fail = |report: &mut ExecReport, time_s: f64, action: String, kind: FaultKind| {
+        report.faults.push(Fault {
+            time_s,
+            action,
+            kind,
+        });
+        report.end_s = time_s;
+    };
+    while n_done < n {
+        let now = plant.time_s();
+        // Start what is ready and step what runs, until nothing more finishes at this instant
+        // (an event, or an action already where it should be, takes no time).
+        loop {
+            let mut finished_any = false;
+            for u in 0..n {
+                if matches!(states[u], State::Pending)
+                    && waits_for[u].iter().all(|&w| matches!(states[w], State::Done))
+                {
+                    let bound: Vec<_> = units[u].terminals.iter().map(|&t| bindings.get(t)).collect();
+                    match Module::start(&bound, plant) {
+                        Ok(module) => states[u] = State::Running { module, start_s: now },
+                        Err(kind) => {
+                            fail(&mut report, now, unit_name(plan, bindings, u), kind);
+                            return report;
+                        }
+                    }
+                }
+            }
+            for u in 0..n {
+                if stepped_at[u] == Some(period) {
+                    continue;
+                }
+                let State::Running { module, start_s } = &mut states[u] else {
+                    continue;
+                };
+                stepped_at[u] = Some(period);
+                let start_s = *start_s;
+                match module.step(plant, now - start_s, dt) {
+                    Status::Running => {}
+                    Status::Failed(kind) => {
+                        fail(&mut report, now, unit_name(plan, bindings, u), kind);
+                        return report;
+                    }
+                    Status::Done => {
+                        if let Some(turn) = module.turn() {
+                            let figures = &mut report.turns;
+                            figures.n_turns += 1;
+                            if turn.hands().len() > 1 {
+                                figures.n_group_turns += 1;
+                            }
+                            figures.max_arc_progress_difference_deg = figures
+                                .max_arc_progress_difference_deg
+                                .max(turn.max_progress_difference_deg());
+                            figures.max_tracking_error_deg = figures
+                                .max_tracking_error_deg
+                                .max(turn.max_tracking_error_deg());
+                        }
+                        report.executed.push(ExecutedUnit {
+                            unit: u,
+                            action: unit_name(plan, bindings, u),
+                            start_s,
+                            end_s: now,
+                            planned_s: module.planned_s(),
+                        });
+                        states[u] = State::Done;
+                        n_done += 1;
+                        finished_any = true;
+                        if let Some(mismatch) = check(plan, &states, u, plant, config) {
+                            report.n_comparisons += 1;
+                            fail(
+                                &mut report,
+                                now,
+                                unit_name(plan, bindings, u),
+                                FaultKind::Disagreement(mismatch),
+                            );
+                            return report;
+                        }
+                        report.n_comparisons += usize::from(compares(plan, &states, u, config));
+                    }
+                }
+            }
+            if !finished_any {
+                break;
+            }
+        }
+        report.end_s = now;
+        if n_done == n {
+            break;
+        }
+        for event in plant.advance(dt) {
+            let time_s = plant.time_s();
+            match event {
+                PlantEvent::Capture { .. } => {}
+                PlantEvent::Slip {
+                    limb,
+                    control,
+                    distance_m,
+                } => {
+                    let action = running_unit_of(plan, &states, limb)
+                        .map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
+                    fail(
+                        &mut report,
+                        time_s,
+                        action,
+                        FaultKind::Slip {
+                            limb,
+                            control,
+                            distance_m,
+                        },
+                    );
+                    return report;
+                }
+                PlantEvent::Instability { what } => {
+                    fail(&mut report, time_s, "-".into(), FaultKind::Instability { what });
+                    return report;
+                }
+            }
+        }
+        period += 1;
+    }
+    report
+}
+
+fn running_unit_of(plan: &Plan, states: &[State], limb: Limb) -> Option<usize> {
+    (0..states.len()).find(|&u| {
+        matches!(states[u], State::Running { .. }) && plan.units()[u].limbs.contains(&limb)
+    })
+}
+
+/// Whether a comparison is due now that unit `u` has finished.
+fn compares(plan: &Plan, states: &[State], u: usize, config: &ExecConfig) -> bool {
+    let tick = plan.units()[u].tick;
+    match config.timing {
+        Timing::Ticks => plan
+            .units()
+            .iter()
+            .zip(states)
+            .all(|(unit, state)| unit.tick != tick || matches!(state, State::Done)),
+        Timing::Async => true,
+    }
+}
+
+/// The comparison due once unit `u` has finished, if any, and what disagrees.
+fn check(
+    plan: &Plan,
+    states: &[State],
+    u: usize,
+    plant: &dyn Plant,
+    config: &ExecConfig,
+) -> Option<Mismatch> {
+    if !compares(plan, states, u, config) {
+        return None;
+    }
+    let unit = &plan.units()[u];
+    let model = &plan.ticks()[unit.tick].model_after;
+    match config.timing {
+        Timing::Ticks => compare(plant, model, &Limb::ALL, &Control::ALL, config),
+        Timing::Async => {
+            let control_settled = plan
+                .units()
+                .iter()
+                .zip(states)
+                .all(|(other, state)| {
+                    other.tick != unit.tick
+                        || other.control != unit.control
+                        || matches!(state, State::Done)
+                });
+            let controls: &[Control] = if control_settled && !unit.limbs.is_empty() {
+                std::slice::from_ref(&unit.control)
+            } else {
+                &[]
+            };
+            compare(plant, model, &unit.limbs, controls, config)
+        }
+    }
+}

@@ -1,0 +1,39 @@
+//! Execution: what turns a discrete schedule into motion on a [`Plant`](crate::plant::Plant).
+//!
+//! - [`trajectory`]: quintic / minimum-jerk trajectories and the shortest duration a distance
+//!   allows under a limb's limits;
+//! - one module per action kind, each a small state machine started on the plant's *sensed*
+//!   state and stepped once per control period: [`grab`], [`release`], [`turn`] (a synchronized
+//!   group on one wheel-angle reference), [`press`], [`lever`] (along the H pattern), [`stalk`],
+//!   [`handbrake`] (button and ratchet), [`hold`], [`event`]; [`module`] dispatches them;
+//! - [`plan`]: the discrete schedule of a stream of tasks cut into units, with the model's
+//!   expectation after every tick and the partial order the async timing keeps;
+//! - [`executor`](mod@executor): runs a plan in tick or async timing and compares the plant
+//!   with the model;
+//! - [`fault`]: what can go wrong, typed.
+//!
+//! A motion's duration: the binding's `duration_s` is the nominal value the discrete schedule
+//! (and the model's time-based rules) uses; the limits give the shortest the limb can do it
+//! in. The executed duration is the longer of the two (docs/bindings-file.md says why).
+//!
+//! Not here: corrections after a slip (a regrab) and anything of physics: a slip is a fault.
+
+pub mod event;
+pub mod executor;
+pub mod fault;
+pub mod grab;
+pub mod handbrake;
+pub mod hold;
+pub mod lever;
+pub mod module;
+pub mod plan;
+pub mod press;
+pub mod release;
+pub mod stalk;
+pub mod trajectory;
+pub mod turn;
+
+pub use executor::{execute, ExecConfig, ExecReport, ExecutedUnit, Timing, TurnFigures};
+pub use fault::{Fault, FaultKind, Mismatch};
+pub use module::{Module, Status};
+pub use plan::{Emitted, Origin, Plan, PlannedTask, PlannedTick, Unit};

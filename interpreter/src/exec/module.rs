@@ -1,0 +1,136 @@
+//! One running action: the state machine of its kind, started on the plant's sensed state and
+//! stepped once per control period.
+
+use super::fault::FaultKind;
+use super::{
+    event::Event, grab::Grab, handbrake::HandbrakeWork, hold::HoldStill, lever::LeverShift,
+    press::Press, release::Release, stalk::StalkMove, turn::Turn,
+};
+use crate::action::{Action, Binding, Control, Limb};
+use crate::plant::{Grasp, Plant};
+
+/// Where an action is after a step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Still going: the limb has its command for the coming period.
+    Running,
+    /// Finished (judged on the sensed state at the step's time).
+    Done,
+    /// Failed.
+    Failed(FaultKind),
+}
+
+/// How long past its planned end an action may take before it is a fault, s.
+pub const TIMEOUT_MARGIN_S: f64 = 0.5;
+
+/// The check every motion, hold and release starts with: the limb holds its control.
+pub(super) fn require_holding(
+    plant: &dyn Plant,
+    limb: Limb,
+    control: Control,
+) -> Result<(), FaultKind> {
+    match plant.grasp(limb) {
+        Grasp::Holding { control: c, .. } if c == control => Ok(()),
+        other => Err(FaultKind::NotHolding {
+            limb,
+            control,
+            holds: other.control(),
+        }),
+    }
+}
+
+/// A running action of any kind.
+#[derive(Clone, Debug)]
+pub enum Module {
+    /// A grab.
+    Grab(Grab),
+    /// A release.
+    Release(Release),
+    /// A (synchronized) wheel turn.
+    Turn(Turn),
+    /// A pedal press.
+    Press(Press),
+    /// A gear-lever motion.
+    Lever(LeverShift),
+    /// A stalk motion.
+    Stalk(StalkMove),
+    /// A handbrake motion.
+    Handbrake(HandbrakeWork),
+    /// A hold.
+    Hold(HoldStill),
+    /// An event: no motion.
+    Event(Event),
+}
+
+impl Module {
+    /// Starts the action of `bindings` (one binding, or every member of a synchronized group,
+    /// all on one control) from the plant's sensed state.
+    pub fn start(bindings: &[&Binding], plant: &mut dyn Plant) -> Result<Module, FaultKind> {
+        let Some(first) = bindings.first() else {
+            return Ok(Module::Event(Event));
+        };
+        let (Some(limb), Some(action)) = (first.limb(), first.action()) else {
+            return Ok(Module::Event(Event));
+        };
+        let control = first.control;
+        let nominal_s = bindings.iter().map(|b| b.duration_s).fold(0.0, f64::max);
+        Ok(match action {
+            Action::Grab(grip) => Module::Grab(Grab::start(plant, limb, control, grip, nominal_s)?),
+            Action::Release => Module::Release(Release::start(plant, limb, control, nominal_s)?),
+            Action::Turn { arc_deg } => {
+                let hands: Vec<Limb> = bindings.iter().filter_map(|b| b.limb()).collect();
+                Module::Turn(Turn::start(plant, &hands, arc_deg.to_radians(), nominal_s)?)
+            }
+            Action::Press(motion) => {
+                Module::Press(Press::start(plant, limb, control, *motion, nominal_s)?)
+            }
+            Action::Lever(motion) => {
+                Module::Lever(LeverShift::start(plant, limb, *motion, nominal_s)?)
+            }
+            Action::Stalk(to) => Module::Stalk(StalkMove::start(plant, limb, *to, nominal_s)?),
+            Action::Handbrake(motion) => {
+                Module::Handbrake(HandbrakeWork::start(plant, limb, *motion, nominal_s)?)
+            }
+            Action::Hold => Module::Hold(HoldStill::start(plant, limb, control, nominal_s)?),
+        })
+    }
+
+    /// One control period: judges the sensed state `elapsed_s` after the start and, if not
+    /// finished, commands the limbs for the period of `dt_s` that follows.
+    pub fn step(&mut self, plant: &mut dyn Plant, elapsed_s: f64, dt_s: f64) -> Status {
+        match self {
+            Module::Grab(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Release(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Turn(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Press(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Lever(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Stalk(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Handbrake(m) => m.step(plant, elapsed_s, dt_s),
+            Module::Hold(m) => m.step(elapsed_s),
+            Module::Event(_) => Status::Done,
+        }
+    }
+
+    /// The planned duration, s (what the motion takes if the plant tracks it).
+    pub fn planned_s(&self) -> f64 {
+        match self {
+            Module::Grab(m) => m.planned_s(),
+            Module::Release(m) => m.planned_s(),
+            Module::Turn(m) => m.planned_s(),
+            Module::Press(m) => m.planned_s(),
+            Module::Lever(m) => m.planned_s(),
+            Module::Stalk(m) => m.planned_s(),
+            Module::Handbrake(m) => m.planned_s(),
+            Module::Hold(m) => m.planned_s(),
+            Module::Event(_) => 0.0,
+        }
+    }
+
+    /// The turn's figures, for a turn.
+    pub fn turn(&self) -> Option<&Turn> {
+        match self {
+            Module::Turn(m) => Some(m),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,242 @@
+//! What the executor runs: the discrete schedule of a stream of reactions — ticks, each with
+//! the model's state after it — cut into *units* (one limb's action, or a synchronized group,
+//! or an event), with the partial order the asynchronous timing must keep.
+//!
+//! The partial order: a unit comes after every unit of an earlier tick that shares a limb or
+//! a control with it, and after (and before) every *barrier* — an event terminal, or a
+//! terminal a shared command dispatched (`WorkWithLever`: the hand leaves the wheel for the
+//! lever). In tick timing every unit comes after every unit of every earlier tick.
+
+use crate::action::{Control, Limb};
+use crate::binding::BindingSet;
+use crate::model::{CockpitModel, Violation};
+use crate::schedule::{schedule, Tick};
+use chauffeur_grammar::system::{System, SystemReaction, SystemTerminal};
+
+/// Where a terminal came from: a component's own command, or a command several components
+/// share (a barrier).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// One component's command.
+    Component,
+    /// A shared command.
+    Shared,
+}
+
+/// A terminal emitted, with its origin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Emitted {
+    /// The terminal.
+    pub terminal: SystemTerminal,
+    /// Its origin.
+    pub origin: Origin,
+}
+
+/// One planner command's terminals, as the system emitted them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedTask {
+    /// The planner command, `None` at end of input.
+    pub command: Option<String>,
+    /// What it emitted, in order.
+    pub emitted: Vec<Emitted>,
+}
+
+impl PlannedTask {
+    /// A task whose terminals all come from components' own commands.
+    pub fn new(command: Option<&str>, terminals: &[SystemTerminal]) -> PlannedTask {
+        PlannedTask {
+            command: command.map(str::to_string),
+            emitted: terminals
+                .iter()
+                .map(|&terminal| Emitted {
+                    terminal,
+                    origin: Origin::Component,
+                })
+                .collect(),
+        }
+    }
+
+    /// A system's reaction, each terminal marked with whether a shared command dispatched it.
+    pub fn from_reaction(
+        system: &System,
+        command: Option<&str>,
+        reaction: &SystemReaction,
+    ) -> PlannedTask {
+        let shared = |step: &chauffeur_grammar::system::DispatchStep| {
+            step.command.is_some_and(|c| {
+                system.command_names().iter().any(|name| {
+                    system.targets(name).is_some_and(|targets| {
+                        targets.len() > 1
+                            && targets
+                                .iter()
+                                .any(|t| t.component == step.component && t.command == c)
+                    })
+                })
+            })
+        };
+        let mut emitted = Vec::new();
+        for step in reaction.steps() {
+            let origin = if shared(step) {
+                Origin::Shared
+            } else {
+                Origin::Component
+            };
+            for &terminal in &step.terminals {
+                emitted.push(Emitted {
+                    terminal: SystemTerminal {
+                        component: step.component,
+                        terminal,
+                    },
+                    origin,
+                });
+            }
+            for &terminal in &step.forced {
+                emitted.push(Emitted {
+                    terminal: SystemTerminal {
+                        component: step.component,
+                        terminal,
+                    },
+                    origin: Origin::Component,
+                });
+            }
+        }
+        let same: Vec<SystemTerminal> = emitted.iter().map(|e| e.terminal).collect();
+        if same != reaction.emitted() {
+            // The steps do not spell out the emission (they always should): no barriers.
+            return PlannedTask::new(command, reaction.emitted());
+        }
+        PlannedTask {
+            command: command.map(str::to_string),
+            emitted,
+        }
+    }
+}
+
+/// A tick of the plan, with the model's expectation after it.
+#[derive(Clone, Debug)]
+pub struct PlannedTick {
+    /// Which task (index into the plan's tasks).
+    pub task: usize,
+    /// The tick.
+    pub tick: Tick,
+    /// The model's state after the tick.
+    pub model_after: CockpitModel,
+}
+
+/// What runs as one: a limb's action, a synchronized group, or an event.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    /// Its tick (index into the plan's ticks).
+    pub tick: usize,
+    /// Its terminals (several for a synchronized group).
+    pub terminals: Vec<SystemTerminal>,
+    /// The control.
+    pub control: Control,
+    /// The limbs (none for an event).
+    pub limbs: Vec<Limb>,
+    /// Whether it is a barrier (an event, or dispatched by a shared command).
+    pub barrier: bool,
+}
+
+/// The discrete schedule of a stream of tasks, ready to execute.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    ticks: Vec<PlannedTick>,
+    units: Vec<Unit>,
+    violations: Vec<Violation>,
+}
+
+impl Plan {
+    /// Schedules every task's terminals and runs them through `model` (as the referee does),
+    /// keeping the model's state after every tick.
+    pub fn new(bindings: &BindingSet, model: CockpitModel, tasks: &[PlannedTask]) -> Plan {
+        let mut model = model;
+        let mut ticks = Vec::new();
+        let mut units = Vec::new();
+        let mut violations = Vec::new();
+        for (task_index, task) in tasks.iter().enumerate() {
+            let intent = task
+                .command
+                .as_deref()
+                .map(|c| bindings.task(c))
+                .unwrap_or_default();
+            model.begin_task(&intent);
+            let terminals: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
+            let shared = |t: SystemTerminal| {
+                task.emitted
+                    .iter()
+                    .any(|e| e.terminal == t && e.origin == Origin::Shared)
+            };
+            for tick in schedule(&terminals, bindings) {
+                let bound: Vec<_> = tick.terminals.iter().map(|&t| bindings.get(t)).collect();
+                violations.extend(model.apply_tick(&bound));
+                let tick_index = ticks.len();
+                let mut grouped: Vec<SystemTerminal> = Vec::new();
+                for &terminal in &tick.terminals {
+                    if grouped.contains(&terminal) {
+                        continue;
+                    }
+                    let members: Vec<SystemTerminal> = tick
+                        .groups
+                        .iter()
+                        .find(|g| g.terminals.contains(&terminal))
+                        .map_or_else(|| vec![terminal], |g| g.terminals.clone());
+                    grouped.extend(&members);
+                    let binding = bindings.get(terminal);
+                    units.push(Unit {
+                        tick: tick_index,
+                        control: binding.control,
+                        limbs: members
+                            .iter()
+                            .filter_map(|&t| bindings.get(t).limb())
+                            .collect(),
+                        barrier: binding.limb().is_none() || members.iter().any(|&t| shared(t)),
+                        terminals: members,
+                    });
+                }
+                ticks.push(PlannedTick {
+                    task: task_index,
+                    tick,
+                    model_after: model.clone(),
+                });
+            }
+            let last = terminals.last().map_or_else(
+                || task.command.clone().unwrap_or_else(|| "end of input".into()),
+                |&t| bindings.get(t).terminal.clone(),
+            );
+            violations.extend(model.end_task(&last));
+        }
+        Plan {
+            ticks,
+            units,
+            violations,
+        }
+    }
+
+    /// The ticks.
+    pub fn ticks(&self) -> &[PlannedTick] {
+        &self.ticks
+    }
+
+    /// The units, in schedule order.
+    pub fn units(&self) -> &[Unit] {
+        &self.units
+    }
+
+    /// What the model reported while planning (the referee's violations: the grammar's
+    /// business, not the executor's).
+    pub fn violations(&self) -> &[Violation] {
+        &self.violations
+    }
+
+    /// Whether unit `later` must wait for unit `earlier` in asynchronous timing (the partial
+    /// order of the discrete schedule).
+    pub fn must_follow(&self, later: usize, earlier: usize) -> bool {
+        let (a, b) = (&self.units[earlier], &self.units[later]);
+        a.tick < b.tick
+            && (a.barrier
+                || b.barrier
+                || a.control == b.control
+                || a.limbs.iter().any(|l| b.limbs.contains(l)))
+    }
+}

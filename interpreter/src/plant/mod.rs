@@ -1,0 +1,230 @@
+//! The plant: the robot in its cockpit as the execution modules see it, in the interpreter's
+//! own terms (limbs, controls, task-space points in the car frame, control positions).
+//!
+//! [`Plant`] is what the execution modules ([`crate::exec`]) drive: they *sense* (limb states,
+//! control readings, grasps, contact forces), *command* (a limb's target point or a
+//! control-space reference for the control it holds), *grasp and release*, and the executor
+//! *advances* it by a control period, which reports what happened ([`PlantEvent`]). The
+//! physics plant (Rapier) implements it in the harness; [`KinematicPlant`] here is an ideal
+//! kinematic one for property tests and for checking the execution logic without Rapier.
+//!
+//! Not here: trajectories, timing and faults (those are the execution layer's), and anything
+//! of grammars or bindings beyond the [`Limb`] and [`Control`] types.
+
+mod geometry;
+mod kinematic;
+mod vec3;
+
+pub use geometry::{pedal_index, CockpitGeometry, GrabSite};
+pub use kinematic::{KinematicConfig, KinematicPlant};
+pub use vec3::Vec3;
+
+use crate::action::{Control, Gear, Grip, Limb, StalkPosition};
+
+/// A limb's sensed state: its end point (a hand's grasping frame, a foot's sole), car frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LimbState {
+    /// Position, m.
+    pub position: Vec3,
+    /// Velocity, m/s.
+    pub velocity: Vec3,
+    /// Acceleration, m/s².
+    pub acceleration: Vec3,
+}
+
+/// How fast a limb's end point may move: what a motion's duration is planned from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimbLimits {
+    /// Largest Cartesian speed, m/s.
+    pub max_speed_mps: f64,
+    /// Largest Cartesian acceleration, m/s².
+    pub max_accel_mps2: f64,
+}
+
+/// What a limb holds, as sensed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Grasp {
+    /// Nothing (a foot: off every pad).
+    Free,
+    /// A control at a named point.
+    Holding {
+        /// The control.
+        control: Control,
+        /// The point's name, as the binding's grip names it.
+        point: String,
+        /// On the wheel's rim: the grip's angle on the rim relative to the wheel, rad (its
+        /// angle as the driver sees it is this plus the wheel's angle).
+        rim_offset_rad: Option<f64>,
+    },
+}
+
+impl Grasp {
+    /// The control held, if any.
+    pub fn control(&self) -> Option<Control> {
+        match self {
+            Grasp::Free => None,
+            Grasp::Holding { control, .. } => Some(*control),
+        }
+    }
+}
+
+/// The gear lever as sensed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeverReading {
+    /// Select angle α, rad (knob to the left positive).
+    pub select_rad: f64,
+    /// Shift angle β, rad (forward positive).
+    pub shift_rad: f64,
+    /// The gear engaged.
+    pub gear: Gear,
+}
+
+/// The handbrake as sensed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandbrakeReading {
+    /// The lever's angle from rest, rad.
+    pub angle_rad: f64,
+    /// Whether it is on (holds the car).
+    pub on: bool,
+    /// Whether the release button is held in.
+    pub button_pressed: bool,
+}
+
+/// Every control's sensed position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlReading {
+    /// The wheel's angle, rad, positive left, unwrapped over turns.
+    pub wheel_angle_rad: f64,
+    /// Accelerator, brake and clutch travel, fractions of full travel.
+    pub travel: [f64; 3],
+    /// The gear lever.
+    pub lever: LeverReading,
+    /// The stalk's angle, rad (up, for left, positive).
+    pub stalk_angle_rad: f64,
+    /// The stalk's detent, `None` between detents.
+    pub stalk: Option<StalkPosition>,
+    /// The handbrake.
+    pub handbrake: HandbrakeReading,
+}
+
+impl ControlReading {
+    /// A pedal's travel (0 for a control that is not a pedal).
+    pub fn travel(&self, control: Control) -> f64 {
+        pedal_index(control).map_or(0.0, |i| self.travel[i])
+    }
+}
+
+/// A reference in a control's own space, for the limb that holds it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ControlReference {
+    /// A pedal's travel, fraction of full travel.
+    Travel(f64),
+    /// The gear lever's (select, shift) angles, rad.
+    Lever {
+        /// Select angle α.
+        select_rad: f64,
+        /// Shift angle β.
+        shift_rad: f64,
+    },
+    /// The stalk's angle, rad.
+    Stalk(f64),
+    /// The handbrake's angle, rad, with the release button held in or not.
+    Handbrake {
+        /// The lever's angle from rest.
+        angle_rad: f64,
+        /// Whether the button is held in.
+        button: bool,
+    },
+}
+
+/// What a limb is told to do; it keeps doing it until told otherwise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LimbCommand {
+    /// Go to a point with a velocity (the trajectory's, for tracking).
+    Point {
+        /// Where, car frame, m.
+        position: Vec3,
+        /// At what velocity, m/s.
+        velocity: Vec3,
+    },
+    /// Take the held control to a position in its own space.
+    Control(ControlReference),
+}
+
+/// Why a grasp cannot be asked for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GraspRefusal {
+    /// The limb holds something already.
+    AlreadyHolding(Control),
+    /// The control has no such point for this limb.
+    NoSuchPoint,
+}
+
+/// Something that happened while the plant advanced.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlantEvent {
+    /// A grasp asked for took hold.
+    Capture {
+        /// The limb.
+        limb: Limb,
+        /// What it holds now.
+        control: Control,
+    },
+    /// A grasp let go without being told to (pulled too far from its point).
+    Slip {
+        /// The limb.
+        limb: Limb,
+        /// What it held.
+        control: Control,
+        /// How far the limb was from its grip point when it slipped, m.
+        distance_m: f64,
+    },
+    /// The simulation went unstable: the run cannot go on.
+    Instability {
+        /// What went wrong, in words.
+        what: String,
+    },
+}
+
+/// The robot in its cockpit, as the execution modules drive it.
+pub trait Plant {
+    /// Simulated time, s.
+    fn time_s(&self) -> f64;
+
+    /// The cockpit's geometry: where grab points are.
+    fn geometry(&self) -> &CockpitGeometry;
+
+    /// A limb's sensed state.
+    fn limb(&self, limb: Limb) -> LimbState;
+
+    /// A limb's speed and acceleration limits.
+    fn limits(&self, limb: Limb) -> LimbLimits;
+
+    /// What a limb holds.
+    fn grasp(&self, limb: Limb) -> Grasp;
+
+    /// The force a limb exerts on what it holds (a grip's pull, a foot's push), N.
+    fn contact_force_n(&self, limb: Limb) -> f64;
+
+    /// Every control's position.
+    fn controls(&self) -> ControlReading;
+
+    /// Where a grab point of a control is now and how a limb comes onto it; `None` if the
+    /// control has no such point.
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite>;
+
+    /// Tells a limb what to do from now on.
+    fn command(&mut self, limb: Limb, command: LimbCommand);
+
+    /// Closes a limb on a grab point: it takes hold (a [`PlantEvent::Capture`]) on the first
+    /// advance that finds it within the capture tolerance of the point, and keeps trying until
+    /// then or until [`Plant::release`].
+    fn request_grasp(&mut self, limb: Limb, control: Control, grip: &Grip)
+        -> Result<(), GraspRefusal>;
+
+    /// Opens a limb: it lets go of what it holds (and stops trying to grasp).
+    fn release(&mut self, limb: Limb);
+
+    /// Advances by `dt_s` seconds; returns what happened.
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent>;
+}
