@@ -150,8 +150,10 @@ fn compare(
     for &control in controls {
         let mismatch = match control {
             Control::Wheel => {
-                let (expected_deg, measured_deg) =
-                    (model.wheel_angle_deg(), reading.wheel_angle_rad.to_degrees());
+                let (expected_deg, measured_deg) = (
+                    model.wheel_angle_deg(),
+                    reading.wheel_angle_rad.to_degrees(),
+                );
                 ((expected_deg - measured_deg).abs() > config.wheel_tolerance_deg).then_some(
                     Mismatch::WheelAngle {
                         expected_deg,
@@ -177,12 +179,12 @@ fn compare(
                 expected: model.stalk(),
                 measured: reading.stalk,
             }),
-            Control::Handbrake => (model.handbrake_on() != reading.handbrake.on).then_some(
-                Mismatch::Handbrake {
+            Control::Handbrake => {
+                (model.handbrake_on() != reading.handbrake.on).then_some(Mismatch::Handbrake {
                     expected_on: model.handbrake_on(),
                     measured_on: reading.handbrake.on,
-                },
-            ),
+                })
+            }
         };
         if mismatch.is_some() {
             return mismatch;
@@ -240,11 +242,22 @@ pub fn execute(
             let mut finished_any = false;
             for u in 0..n {
                 if matches!(states[u], State::Pending)
-                    && waits_for[u].iter().all(|&w| matches!(states[w], State::Done))
+                    && waits_for[u]
+                        .iter()
+                        .all(|&w| matches!(states[w], State::Done))
                 {
-                    let bound: Vec<_> = units[u].terminals.iter().map(|&t| bindings.get(t)).collect();
+                    let bound: Vec<_> = units[u]
+                        .terminals
+                        .iter()
+                        .map(|&t| bindings.get(t))
+                        .collect();
                     match Module::start(&bound, plant) {
-                        Ok(module) => states[u] = State::Running { module, start_s: now },
+                        Ok(module) => {
+                            states[u] = State::Running {
+                                module,
+                                start_s: now,
+                            }
+                        }
                         Err(kind) => {
                             fail(&mut report, now, unit_name(plan, bindings, u), kind);
                             return report;
@@ -337,7 +350,12 @@ pub fn execute(
                     return report;
                 }
                 PlantEvent::Instability { what } => {
-                    fail(&mut report, time_s, "-".into(), FaultKind::Instability { what });
+                    fail(
+                        &mut report,
+                        time_s,
+                        "-".into(),
+                        FaultKind::Instability { what },
+                    );
                     return report;
                 }
             }
@@ -382,15 +400,11 @@ fn check(
     match config.timing {
         Timing::Ticks => compare(plant, model, &Limb::ALL, &Control::ALL, config),
         Timing::Async => {
-            let control_settled = plan
-                .units()
-                .iter()
-                .zip(states)
-                .all(|(other, state)| {
-                    other.tick != unit.tick
-                        || other.control != unit.control
-                        || matches!(state, State::Done)
-                });
+            let control_settled = plan.units().iter().zip(states).all(|(other, state)| {
+                other.tick != unit.tick
+                    || other.control != unit.control
+                    || matches!(state, State::Done)
+            });
             let controls: &[Control] = if control_settled && !unit.limbs.is_empty() {
                 std::slice::from_ref(&unit.control)
             } else {

@@ -257,7 +257,11 @@ impl fmt::Display for Fault {
                 holds(*held)
             ),
             FaultKind::MotionTimeout { limb, mismatch } => {
-                write!(f, "{}'s motion did not finish in time: {mismatch}", limb.as_str())
+                write!(
+                    f,
+                    "{}'s motion did not finish in time: {mismatch}",
+                    limb.as_str()
+                )
             }
             FaultKind::Unreached { limb, distance_m } => write!(
                 f,

@@ -56,7 +56,8 @@ impl HandbrakeWork {
         let reading = plant.controls().handbrake;
         let goal = self.reference.at(self.planned_s()).p;
         let on = matches!(self.motion, HandbrakeMove::Up)
-            || (matches!(self.motion, HandbrakeMove::Button) && plant.geometry().handbrake_on_at(goal));
+            || (matches!(self.motion, HandbrakeMove::Button)
+                && plant.geometry().handbrake_on_at(goal));
         if reading.button_pressed != self.button {
             return Some(Mismatch::HandbrakeButton {
                 expected_pressed: self.button,
@@ -81,7 +82,9 @@ impl HandbrakeWork {
         if elapsed_s + 1e-9 >= self.planned_s() && unfinished.is_none() {
             return Status::Done;
         }
-        if let (true, Some(mismatch)) = (elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S, unfinished) {
+        if let (true, Some(mismatch)) =
+            (elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S, unfinished)
+        {
             return Status::Failed(FaultKind::MotionTimeout {
                 limb: self.limb,
                 mismatch,

@@ -43,9 +43,9 @@ pub(super) fn require_holding(
 #[derive(Clone, Debug)]
 pub enum Module {
     /// A grab.
-    Grab(Grab),
+    Grab(Box<Grab>),
     /// A release.
-    Release(Release),
+    Release(Box<Release>),
     /// A (synchronized) wheel turn.
     Turn(Turn),
     /// A pedal press.
@@ -75,8 +75,12 @@ impl Module {
         let control = first.control;
         let nominal_s = bindings.iter().map(|b| b.duration_s).fold(0.0, f64::max);
         Ok(match action {
-            Action::Grab(grip) => Module::Grab(Grab::start(plant, limb, control, grip, nominal_s)?),
-            Action::Release => Module::Release(Release::start(plant, limb, control, nominal_s)?),
+            Action::Grab(grip) => Module::Grab(Box::new(Grab::start(
+                plant, limb, control, grip, nominal_s,
+            )?)),
+            Action::Release => {
+                Module::Release(Box::new(Release::start(plant, limb, control, nominal_s)?))
+            }
             Action::Turn { arc_deg } => {
                 let hands: Vec<Limb> = bindings.iter().filter_map(|b| b.limb()).collect();
                 Module::Turn(Turn::start(plant, &hands, arc_deg.to_radians(), nominal_s)?)

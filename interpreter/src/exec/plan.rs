@@ -201,7 +201,11 @@ impl Plan {
                 });
             }
             let last = terminals.last().map_or_else(
-                || task.command.clone().unwrap_or_else(|| "end of input".into()),
+                || {
+                    task.command
+                        .clone()
+                        .unwrap_or_else(|| "end of input".into())
+                },
                 |&t| bindings.get(t).terminal.clone(),
             );
             violations.extend(model.end_task(&last));

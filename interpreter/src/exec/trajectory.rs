@@ -41,7 +41,7 @@ impl Quintic {
     /// From (p, v, a) at 0 to (p, v, a) at `duration_s` (a zero or negative duration is a
     /// jump to the end: the trajectory is the end state throughout).
     pub fn new(start: Sample, end: Sample, duration_s: f64) -> Quintic {
-        if !(duration_s > 0.0) {
+        if duration_s.is_nan() || duration_s <= 0.0 {
             return Quintic {
                 c: [end.p, 0.0, 0.0, 0.0, 0.0, 0.0],
                 duration_s: 0.0,
@@ -53,8 +53,7 @@ impl Quintic {
             / (2.0 * t.powi(3));
         let c4 = (30.0 * (p0 - p1) + (14.0 * v1 + 16.0 * v0) * t + (3.0 * a0 - 2.0 * a1) * t * t)
             / (2.0 * t.powi(4));
-        let c5 = (12.0 * (p1 - p0) - 6.0 * (v1 + v0) * t - (a0 - a1) * t * t)
-            / (2.0 * t.powi(5));
+        let c5 = (12.0 * (p1 - p0) - 6.0 * (v1 + v0) * t - (a0 - a1) * t * t) / (2.0 * t.powi(5));
         Quintic {
             c: [p0, v0, 0.5 * a0, c3, c4, c5],
             duration_s: t,

@@ -113,7 +113,10 @@ impl Turn {
         let (mut least, mut most) = (f64::INFINITY, f64::NEG_INFINITY);
         for hand in &self.hands {
             let now = geometry.rim_angle_of(plant.limb(hand.limb).position);
-            let progress = unwrap_near(now - hand.start_rad, self.reference.at(elapsed_s).p - self.reference.at(0.0).p);
+            let progress = unwrap_near(
+                now - hand.start_rad,
+                self.reference.at(elapsed_s).p - self.reference.at(0.0).p,
+            );
             least = least.min(progress);
             most = most.max(progress);
         }
@@ -141,7 +144,8 @@ impl Turn {
                 });
             }
         }
-        if elapsed_s + 1e-9 >= self.planned_s() && (wheel - self.goal_rad).abs() <= GOAL_TOLERANCE_RAD
+        if elapsed_s + 1e-9 >= self.planned_s()
+            && (wheel - self.goal_rad).abs() <= GOAL_TOLERANCE_RAD
         {
             return Status::Done;
         }

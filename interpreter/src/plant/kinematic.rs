@@ -20,9 +20,8 @@
 //!   between limbs and controls.
 
 use super::{
-    pedal_index, CockpitGeometry, ControlReading, ControlReference, GrabSite, Grasp,
-    GraspRefusal, HandbrakeReading, LeverReading, LimbCommand, LimbLimits, LimbState, Plant,
-    PlantEvent, Vec3,
+    pedal_index, CockpitGeometry, ControlReading, ControlReference, GrabSite, Grasp, GraspRefusal,
+    HandbrakeReading, LeverReading, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent, Vec3,
 };
 use crate::action::{Control, Grip, Limb, StalkPosition};
 use std::f64::consts::TAU;

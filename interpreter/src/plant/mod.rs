@@ -219,8 +219,12 @@ pub trait Plant {
     /// Closes a limb on a grab point: it takes hold (a [`PlantEvent::Capture`]) on the first
     /// advance that finds it within the capture tolerance of the point, and keeps trying until
     /// then or until [`Plant::release`].
-    fn request_grasp(&mut self, limb: Limb, control: Control, grip: &Grip)
-        -> Result<(), GraspRefusal>;
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal>;
 
     /// Opens a limb: it lets go of what it holds (and stops trying to grasp).
     fn release(&mut self, limb: Limb);

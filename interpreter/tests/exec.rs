@@ -1,0 +1,364 @@
+//! The execution layer on the kinematic plant: each action kind ends where the discrete model
+//! says, with terminal sequences built from the bindings (not from the shipped grammars, which
+//! change); faults are typed and name what failed.
+
+use chauffeur_grammar::system::{System, SystemTerminal};
+use chauffeur_interpreter::exec::{
+    execute, ExecConfig, FaultKind, Mismatch, Plan, PlannedTask, Timing,
+};
+use chauffeur_interpreter::plant::{
+    CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, KinematicConfig,
+    KinematicPlant, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
+};
+use chauffeur_interpreter::{
+    load_system, BindingSet, CockpitModel, Control, Gear, Grip, Limb, StalkPosition,
+};
+use std::path::Path;
+
+fn load() -> (System, BindingSet) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let loaded = load_system(&root.join("scenarios/systems/cockpit.toml"))
+        .unwrap_or_else(|errors| panic!("{errors:?}"));
+    let bindings = loaded.bindings.expect("the cockpit names its bindings");
+    (loaded.system, bindings)
+}
+
+fn terminals(bindings: &BindingSet, names: &[&str]) -> Vec<SystemTerminal> {
+    names
+        .iter()
+        .map(|n| {
+            bindings
+                .find(n)
+                .unwrap_or_else(|| panic!("no terminal {n}"))
+        })
+        .collect()
+}
+
+/// One task of the given terminals, planned from the parked model; the model must accept it
+/// (`command` names the task whose intent it carries out, e.g. where it leaves the wheel).
+fn plan(bindings: &BindingSet, command: Option<&str>, names: &[&str]) -> Plan {
+    let task = PlannedTask::new(command, &terminals(bindings, names));
+    let plan = Plan::new(bindings, CockpitModel::default(), &[task]);
+    assert!(plan.violations().is_empty(), "{:?}", plan.violations());
+    plan
+}
+
+fn run(
+    plan: &Plan,
+    bindings: &BindingSet,
+    plant: &mut dyn Plant,
+    timing: Timing,
+) -> chauffeur_interpreter::ExecReport {
+    let config = ExecConfig {
+        timing,
+        ..ExecConfig::default()
+    };
+    execute(plan, bindings, plant, &config)
+}
+
+/// One step left with both hands (the task `TurnLeft` means 15° left).
+const TWO_HAND_TURN: [&str; 6] = [
+    "wheel.PL1",
+    "wheel.PR1",
+    "wheel.LWL",
+    "wheel.RWL",
+    "wheel.LR",
+    "wheel.RR",
+];
+
+#[test]
+fn a_two_hand_turn_keeps_the_hands_coupled_and_ends_where_the_model_says() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(report.executed.len(), plan.units().len());
+        let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+        let arc = 15.0; // one LWL+RWL step of the bound arc
+        assert!((wheel_deg - arc).abs() <= 0.5, "{timing:?}: {wheel_deg}");
+        assert_eq!(report.turns.n_group_turns, 1);
+        assert!(
+            report.turns.max_arc_progress_difference_deg <= 2.0,
+            "{:?}",
+            report.turns
+        );
+        assert!(
+            report.turns.max_tracking_error_deg <= 1.0,
+            "{:?}",
+            report.turns
+        );
+        assert_eq!(plant.grasp(Limb::LeftHand), Grasp::Free);
+        assert!(report.n_comparisons > 0);
+    }
+}
+
+#[test]
+fn a_group_turn_takes_its_slowest_hand_s_time_and_the_hands_stay_together() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut config = KinematicConfig::default();
+    // The right hand at a fifth of the left's speed: a 15° arc of the 0.185 m rim is 48 mm,
+    // 0.45 s at 0.2 m/s (min-jerk peak 1.875 d/T), longer than the nominal 0.5 s.
+    config.limits[Limb::RightHand.index()] = LimbLimits {
+        max_speed_mps: 0.1,
+        max_accel_mps2: 3.0,
+    };
+    let mut plant = KinematicPlant::new(config);
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let arc_m = 15f64.to_radians() * 0.185;
+    let slowest = 1.875 * arc_m / 0.1;
+    let turn = report
+        .executed
+        .iter()
+        .find(|u| u.action == "wheel.LWL+wheel.RWL")
+        .expect("a group turn ran");
+    assert!(turn.planned_s >= slowest - 1e-9, "{turn:?} vs {slowest}");
+    assert!(
+        report.turns.max_arc_progress_difference_deg <= 2.0,
+        "{:?}",
+        report.turns
+    );
+}
+
+#[test]
+fn a_press_reaches_the_bound_travel_and_holds_it() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &["brake.RFB", "brake.BP", "brake.BP", "brake.BH"],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let travel = plant.controls().travel(Control::Brake);
+    assert!((travel - 2.0 * 0.3333).abs() <= 0.03, "{travel}");
+    let hold = report
+        .executed
+        .iter()
+        .find(|u| u.action == "brake.BH")
+        .expect("held");
+    // The hold is time: exactly its binding's duration, to the control period.
+    assert!(
+        (hold.end_s - hold.start_s - 1.0).abs() <= 0.01 + 1e-9,
+        "{hold:?}"
+    );
+}
+
+#[test]
+fn the_lever_goes_across_in_the_neutral_plane_and_engages_first() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &[
+            "clutch.LFC",
+            "clutch.CDN",
+            "lever.PLV",
+            "lever.X12",
+            "lever.NF",
+        ],
+    );
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(plant.controls().lever.gear, Gear::First);
+    }
+}
+
+#[test]
+fn the_stalk_and_the_handbrake_end_in_their_bound_states() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &[
+            "brake.RFB",
+            "brake.BP",
+            "stalk.PST",
+            "stalk.SL",
+            "handbrake.PHB",
+            "handbrake.HBB",
+            "handbrake.HBD",
+        ],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let reading = plant.controls();
+    assert_eq!(reading.stalk, Some(StalkPosition::Left));
+    assert!(!reading.handbrake.on);
+    assert!(
+        reading.handbrake.angle_rad.abs() <= 0.02,
+        "{:?}",
+        reading.handbrake
+    );
+}
+
+#[test]
+fn lowering_the_handbrake_without_the_button_is_a_timeout_the_ratchet_causes() {
+    let (_, bindings) = load();
+    let task = PlannedTask::new(
+        None,
+        &terminals(&bindings, &["handbrake.PHB", "handbrake.HBD"]),
+    );
+    let plan = Plan::new(&bindings, CockpitModel::default(), &[task]);
+    // The model refuses it too.
+    assert_eq!(plan.violations().len(), 1, "{:?}", plan.violations());
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.action, "handbrake.HBD");
+    assert_eq!(
+        fault.kind,
+        FaultKind::MotionTimeout {
+            limb: Limb::RightHand,
+            mismatch: Mismatch::Handbrake {
+                expected_on: false,
+                measured_on: true
+            }
+        }
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, handbrake.HBD: right_hand's motion did not finish in time: the handbrake is on, expected off",
+            fault.time_s
+        )
+    );
+}
+
+#[test]
+fn a_grab_that_never_takes_hold_is_a_fault_naming_the_limb_and_the_point() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    let config = KinematicConfig {
+        capture_tolerance_m: -1.0, // the hand never closes on anything
+        ..KinematicConfig::default()
+    };
+    let mut plant = KinematicPlant::new(config);
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert!(
+        matches!(&fault.kind, FaultKind::CaptureTimeout { limb: Limb::LeftHand, point, distance_m } if point == "L1" && *distance_m < 1e-9),
+        "{fault:?}"
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PL1: left_hand did not take hold of L1 in time (0.000 m from it)",
+            fault.time_s
+        )
+    );
+}
+
+/// A kinematic plant whose wheel sensor reads 3° off.
+struct MisreadWheel(KinematicPlant);
+
+impl Plant for MisreadWheel {
+    fn time_s(&self) -> f64 {
+        self.0.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.0.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.0.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.0.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.0.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.0.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        let mut reading = self.0.controls();
+        reading.wheel_angle_rad += 3f64.to_radians();
+        reading
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.0.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.0.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.0.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.0.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        self.0.advance(dt_s)
+    }
+}
+
+#[test]
+fn a_plant_that_disagrees_with_the_model_is_a_fault_with_expected_and_measured() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut plant = MisreadWheel(KinematicPlant::new(KinematicConfig::default()));
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    // The first tick (both grabs) ends with the wheel read at 3° where the model has 0°.
+    assert_eq!(fault.action, "wheel.PR1");
+    assert!(
+        matches!(fault.kind, FaultKind::Disagreement(Mismatch::WheelAngle { expected_deg, measured_deg })
+            if expected_deg == 0.0 && (measured_deg - 3.0).abs() < 1e-9),
+        "{fault:?}"
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PR1: the plant disagrees with the model: the wheel is at 3.00°, expected 0.00°",
+            fault.time_s
+        )
+    );
+}
+
+#[test]
+fn async_overlaps_different_limbs_and_takes_less_time_than_ticks() {
+    let (_, bindings) = load();
+    // The feet and the hands have nothing to do with each other here.
+    let plan = plan(
+        &bindings,
+        Some("TurnLeft"),
+        &[
+            "brake.RFB",
+            "wheel.PL1",
+            "brake.BP",
+            "wheel.PR1",
+            "brake.BP",
+            "clutch.LFC",
+            "clutch.CDN",
+            "wheel.LWL",
+            "wheel.RWL",
+        ],
+    );
+    let mut durations = Vec::new();
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        durations.push(report.duration_s());
+    }
+    assert!(durations[1] < durations[0], "{durations:?}");
+}
