@@ -535,10 +535,19 @@ mod test {
         let mut plant = KinematicPlant::new(KinematicConfig::default());
         plant.select_rad = 0.0;
         plant.shift_rad = 0.25;
+        // In third, pulled toward the 1-2 gate: held at the 3-4 gate's wall (a tenth of the
+        // gate angle off its centre), still in gear.
         let (select, shift) = plant.constrain_lever(0.2, 0.25);
-        assert_eq!((select, shift), (0.02, 0.25));
+        assert!(
+            (select - 0.02).abs() < 1e-12 && shift == 0.25,
+            "{select} {shift}"
+        );
         plant.shift_rad = 0.0;
+        // In the neutral plane between two gates, pushed forward: held in the neutral plane.
         let (select, shift) = plant.constrain_lever(0.1, 0.25);
-        assert_eq!((select, shift), (0.1, 0.0625));
+        assert!(
+            select == 0.1 && (shift - 0.0625).abs() < 1e-12,
+            "{select} {shift}"
+        );
     }
 }

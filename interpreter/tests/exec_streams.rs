@@ -1,0 +1,211 @@
+//! Property: random valid task streams — drawn at each state from the planner commands the
+//! system accepts there and whose terminals the discrete model finds executable (no limb
+//! moving what it does not hold, nothing out of range; the driving rules are the grammars'
+//! business, and the shipped grammars are being rewritten to keep them) — execute on the
+//! kinematic plant with no fault in both timings; the async timing keeps the schedule's
+//! partial order and takes no longer than ticks; every synchronized turn keeps its hands'
+//! arc progress within 2° of each other; the same stream gives the same run, bit for bit.
+
+use chauffeur_grammar::generator::{Config, RandomPolicy};
+use chauffeur_grammar::system::{System, SystemGenerator};
+use chauffeur_interpreter::exec::{execute, ExecConfig, ExecReport, Plan, PlannedTask, Timing};
+use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant};
+use chauffeur_interpreter::{
+    load_system, BindingSet, CockpitModel, Referee, Violation, ViolationKind,
+};
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+use std::sync::OnceLock;
+
+fn cockpit() -> &'static (System, BindingSet) {
+    static COCKPIT: OnceLock<(System, BindingSet)> = OnceLock::new();
+    COCKPIT.get_or_init(|| {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let loaded = load_system(&root.join("scenarios/systems/cockpit.toml"))
+            .unwrap_or_else(|errors| panic!("{errors:?}"));
+        let bindings = loaded.bindings.expect("the cockpit names its bindings");
+        (loaded.system, bindings)
+    })
+}
+
+/// Whether a violation makes terminals impossible to execute as bound (rather than breaking a
+/// driving rule): the model's kinds before its driving rules.
+fn unexecutable(violation: &Violation) -> bool {
+    matches!(
+        violation.kind,
+        ViolationKind::AlreadyHolding
+            | ViolationKind::LimbOnTwoControls
+            | ViolationKind::NotHolding
+            | ViolationKind::OutOfRange
+            | ViolationKind::GearWithoutClutch
+            | ViolationKind::PedalsSameFoot
+            | ViolationKind::Unsynchronized
+            | ViolationKind::PedalFoot
+    )
+}
+
+/// Up to `n_tasks` tasks, each drawn among those valid now (accepted, and clean on the model).
+fn random_stream(
+    system: &System,
+    bindings: &BindingSet,
+    seed: u64,
+    n_tasks: usize,
+) -> Vec<PlannedTask> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut generator = SystemGenerator::new(system, Config::default(), RandomPolicy::new(seed))
+        .expect("generator");
+    let commands = generator.planner_commands();
+    let mut model = CockpitModel::default();
+    let mut tasks = Vec::new();
+    for _ in 0..n_tasks {
+        let before = generator.snapshot();
+        let mut valid = Vec::new();
+        for command in &commands {
+            generator.restore(&before);
+            let Ok(reaction) = generator.react(command) else {
+                continue;
+            };
+            if !reaction.is_accepted() {
+                continue;
+            }
+            let mut referee = Referee::new(bindings, model.clone());
+            let (_, violations) = referee.apply(Some(command), reaction.emitted());
+            if !violations.iter().any(unexecutable) {
+                valid.push((
+                    command.clone(),
+                    reaction,
+                    generator.snapshot(),
+                    referee.model().clone(),
+                ));
+            }
+        }
+        if valid.is_empty() {
+            break;
+        }
+        let (command, reaction, after, model_after) =
+            valid.swap_remove(rng.random_range(0..valid.len()));
+        generator.restore(&after);
+        model = model_after;
+        tasks.push(PlannedTask::from_reaction(
+            system,
+            Some(&command),
+            &reaction,
+        ));
+    }
+    tasks
+}
+
+fn run(plan: &Plan, bindings: &BindingSet, timing: Timing) -> ExecReport {
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let config = ExecConfig {
+        timing,
+        ..ExecConfig::default()
+    };
+    execute(plan, bindings, &mut plant, &config)
+}
+
+/// What one stream's runs measured.
+#[derive(Debug)]
+struct Figures {
+    n_tasks: usize,
+    n_units: usize,
+    ticks_s: f64,
+    async_s: f64,
+    max_arc_progress_difference_deg: f64,
+}
+
+fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
+    let (system, bindings) = cockpit();
+    let tasks = random_stream(system, bindings, seed, n_tasks);
+    let plan = Plan::new(bindings, CockpitModel::default(), &tasks);
+    let bad: Vec<_> = plan
+        .violations()
+        .iter()
+        .filter(|v| unexecutable(v))
+        .collect();
+    prop_assert!(bad.is_empty(), "{:?}", bad);
+    let ticks = run(&plan, bindings, Timing::Ticks);
+    let not_async = run(&plan, bindings, Timing::Async);
+    for report in [&ticks, &not_async] {
+        prop_assert!(report.faults.is_empty(), "seed {seed}: {:?}", report.faults);
+        prop_assert_eq!(report.executed.len(), plan.units().len());
+        prop_assert!(
+            report.turns.max_arc_progress_difference_deg <= 2.0,
+            "seed {}: {:?}",
+            seed,
+            report.turns
+        );
+    }
+    let asynchronous = not_async;
+    // The partial order of the discrete schedule, in async timing; tick after tick in ticks.
+    let mut span = vec![(0.0, 0.0); plan.units().len()];
+    for unit in &asynchronous.executed {
+        span[unit.unit] = (unit.start_s, unit.end_s);
+    }
+    for later in 0..span.len() {
+        for earlier in 0..later {
+            if plan.must_follow(later, earlier) {
+                prop_assert!(
+                    span[later].0 >= span[earlier].1,
+                    "seed {seed}: unit {later} starts at {} before unit {earlier} ends at {}",
+                    span[later].0,
+                    span[earlier].1
+                );
+            }
+        }
+    }
+    let mut tick_span = vec![(0.0, 0.0); plan.units().len()];
+    for unit in &ticks.executed {
+        tick_span[unit.unit] = (unit.start_s, unit.end_s);
+    }
+    for later in 0..tick_span.len() {
+        for earlier in 0..later {
+            if plan.units()[earlier].tick < plan.units()[later].tick {
+                prop_assert!(tick_span[later].0 >= tick_span[earlier].1);
+            }
+        }
+    }
+    prop_assert!(
+        asynchronous.duration_s() <= ticks.duration_s() + 1e-9,
+        "seed {seed}: async {} s, ticks {} s",
+        asynchronous.duration_s(),
+        ticks.duration_s()
+    );
+    // Same inputs, same run.
+    prop_assert_eq!(&run(&plan, bindings, Timing::Async), &asynchronous);
+    Ok(Figures {
+        n_tasks: tasks.len(),
+        n_units: plan.units().len(),
+        ticks_s: ticks.duration_s(),
+        async_s: asynchronous.duration_s(),
+        max_arc_progress_difference_deg: ticks
+            .turns
+            .max_arc_progress_difference_deg
+            .max(asynchronous.turns.max_arc_progress_difference_deg),
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_valid_streams_execute_without_fault(seed in 0u64..1_000_000, n_tasks in 1usize..8) {
+        check_stream(seed, n_tasks)?;
+    }
+}
+
+#[test]
+fn the_streams_are_not_empty() {
+    // The property is only as good as its streams: most seeds must give long ones (a stream
+    // that starts with `Finish` is over at once, rightly).
+    let figures: Vec<Figures> = (1..=8)
+        .map(|seed| check_stream(seed, 8).expect("clean"))
+        .collect();
+    for (seed, f) in (1..).zip(&figures) {
+        eprintln!("seed {seed}: {f:?}");
+    }
+    let long = figures.iter().filter(|f| f.n_tasks == 8).count();
+    assert!(long >= 4, "{figures:?}");
+}
