@@ -206,6 +206,11 @@ fn the_streams_are_not_empty() {
     for (seed, f) in (1..).zip(&figures) {
         eprintln!("seed {seed}: {f:?}");
     }
-    let long = figures.iter().filter(|f| f.n_tasks == 8).count();
-    assert!(long >= 4, "{figures:?}");
+    let long: Vec<&Figures> = figures.iter().filter(|f| f.n_tasks == 8).collect();
+    assert!(long.len() >= 4, "{figures:?}");
+    for f in long {
+        // A long stream has limbs with nothing to wait for: async is strictly faster.
+        assert!(f.n_units > 8 && f.async_s < f.ticks_s, "{f:?}");
+        assert!(f.max_arc_progress_difference_deg <= 2.0, "{f:?}");
+    }
 }
