@@ -9,10 +9,14 @@
 use chauffeur_grammar::generator::{Config, RandomPolicy};
 use chauffeur_grammar::system::{System, SystemGenerator};
 use chauffeur_interpreter::exec::{execute, ExecConfig, ExecReport, Plan, PlannedTask, Timing};
-use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant};
+use chauffeur_interpreter::plant::{
+    CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, KinematicConfig,
+    KinematicPlant, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
+};
 use chauffeur_interpreter::{
     load_system, BindingSet, CockpitModel, Referee, Violation, ViolationKind,
 };
+use chauffeur_interpreter::{Control, Grip, Limb};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -97,14 +101,79 @@ fn random_stream(
     tasks
 }
 
-fn run(plan: &Plan, bindings: &BindingSet, timing: Timing) -> ExecReport {
-    let mut plant = KinematicPlant::new(KinematicConfig::default());
+/// The kinematic plant, recording each limb's largest acceleration over the run.
+struct Recording {
+    plant: KinematicPlant,
+    max_accel_mps2: [f64; 4],
+}
+
+impl Plant for Recording {
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.plant.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let events = self.plant.advance(dt_s);
+        for limb in Limb::ALL {
+            let a = self.plant.limb(limb).acceleration.norm();
+            self.max_accel_mps2[limb.index()] = self.max_accel_mps2[limb.index()].max(a);
+        }
+        events
+    }
+}
+
+fn run(plan: &Plan, bindings: &BindingSet, timing: Timing) -> (ExecReport, [f64; 4]) {
+    let mut plant = Recording {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        max_accel_mps2: [0.0; 4],
+    };
     let config = ExecConfig {
         timing,
         ..ExecConfig::default()
     };
-    execute(plan, bindings, &mut plant, &config)
+    let report = execute(plan, bindings, &mut plant, &config);
+    (report, plant.max_accel_mps2)
 }
+
+/// How far above its planned acceleration limit a limb may go, measured by finite differences
+/// of positions at the control period: the curvature of the rim's, the lever's, the stalk's
+/// and the handbrake's arcs is not in the planned limit (seeds 1–8 peak at 3.25 m/s² for the
+/// hands' 3, 2.00 for the feet's 2).
+const SMOOTH_FACTOR: f64 = 1.2;
 
 /// What one stream's runs measured.
 #[derive(Debug)]
@@ -114,6 +183,7 @@ struct Figures {
     ticks_s: f64,
     async_s: f64,
     max_arc_progress_difference_deg: f64,
+    max_accel_mps2: [f64; 4],
 }
 
 fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
@@ -126,8 +196,21 @@ fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
         .filter(|v| unexecutable(v))
         .collect();
     prop_assert!(bad.is_empty(), "{:?}", bad);
-    let ticks = run(&plan, bindings, Timing::Ticks);
-    let not_async = run(&plan, bindings, Timing::Async);
+    let (ticks, ticks_accel) = run(&plan, bindings, Timing::Ticks);
+    let (not_async, async_accel) = run(&plan, bindings, Timing::Async);
+    // Smooth: no step in any limb's velocity, from one action to the next as well as within
+    // one. A step of the slowest kind (a 1 mm/period jump) would read 10 m/s² at 100 Hz.
+    for accel in [ticks_accel, async_accel] {
+        for limb in Limb::ALL {
+            let limit = KinematicConfig::default().limits[limb.index()].max_accel_mps2;
+            prop_assert!(
+                accel[limb.index()] <= SMOOTH_FACTOR * limit,
+                "seed {seed}: {} reached {} m/s² (limit {limit})",
+                limb.as_str(),
+                accel[limb.index()]
+            );
+        }
+    }
     for report in [&ticks, &not_async] {
         prop_assert!(report.faults.is_empty(), "seed {seed}: {:?}", report.faults);
         prop_assert_eq!(report.executed.len(), plan.units().len());
@@ -174,7 +257,7 @@ fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
         ticks.duration_s()
     );
     // Same inputs, same run.
-    prop_assert_eq!(&run(&plan, bindings, Timing::Async), &asynchronous);
+    prop_assert_eq!(&run(&plan, bindings, Timing::Async).0, &asynchronous);
     Ok(Figures {
         n_tasks: tasks.len(),
         n_units: plan.units().len(),
@@ -184,6 +267,7 @@ fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
             .turns
             .max_arc_progress_difference_deg
             .max(asynchronous.turns.max_arc_progress_difference_deg),
+        max_accel_mps2: [0, 1, 2, 3].map(|i| ticks_accel[i].max(async_accel[i])),
     })
 }
 
@@ -212,5 +296,6 @@ fn the_streams_are_not_empty() {
         // A long stream has limbs with nothing to wait for: async is strictly faster.
         assert!(f.n_units > 8 && f.async_s < f.ticks_s, "{f:?}");
         assert!(f.max_arc_progress_difference_deg <= 2.0, "{f:?}");
+        assert!(f.max_accel_mps2.iter().all(|&a| a > 0.0), "{f:?}");
     }
 }

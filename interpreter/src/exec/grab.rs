@@ -1,6 +1,6 @@
 //! `grab`: to a pre-grasp point offset from the grab point back along the approach, then
-//! straight in; the limb closes from the start of the last stretch and takes hold when within
-//! the plant's capture tolerance. A grab that has not taken hold `TIMEOUT_MARGIN_S` after its
+//! straight in; the limb closes as the last stretch ends and takes hold when within the
+//! plant's capture tolerance. A grab that has not taken hold `TIMEOUT_MARGIN_S` after its
 //! planned end is a fault naming the limb and the point. A foot's grab is onto the pad.
 
 use super::fault::FaultKind;
@@ -96,7 +96,9 @@ impl Grab {
             });
         }
         let next = elapsed_s + dt_s;
-        if next > self.approach_s && !self.closing {
+        // Close at the end of the last stretch: a limb that took hold earlier, anywhere within
+        // the capture tolerance, would be pulled onto the point in one step.
+        if next >= self.planned_s && !self.closing {
             if let Err(refusal) = plant.request_grasp(self.limb, self.control, &self.grip) {
                 return Status::Failed(FaultKind::GraspRefused {
                     limb: self.limb,

@@ -13,9 +13,10 @@
 //!   stalk follows its hand within its end detents and snaps to the nearest detent when let
 //!   go; the handbrake follows its hand over its travel, its ratchet catching it on the way
 //!   down unless the release button is held in, and falls to the pawl when let go.
-//! - A held limb sits on its grip point; when its command pulls it further than
-//!   `slip_distance_m` from the point (a lever against a wall, two hands pulling the wheel
-//!   apart) the grip slips. The "contact force" is a virtual spring on that distance.
+//! - A held limb sits on its grip point (the mechanism stops it); when its command pulls it
+//!   further than `slip_distance_m` from the point (a lever against a wall, two hands pulling
+//!   the wheel apart) the grip slips. The "contact force" is a virtual spring on that
+//!   distance.
 //! - Not modelled: the reverse lock-out (a force), pedal and grip forces, friction, collision
 //!   between limbs and controls.
 
@@ -327,7 +328,8 @@ impl KinematicPlant {
         }
     }
 
-    /// Holds every grasping limb on its grip point; a limb pulled too far slips.
+    /// Holds every grasping limb on its grip point (the mechanism stops it); a limb pulled
+    /// too far slips.
     fn hold_on(&mut self, events: &mut Vec<PlantEvent>) {
         for (i, limb) in Limb::ALL.into_iter().enumerate() {
             let Grasp::Holding {
