@@ -362,3 +362,87 @@ fn async_overlaps_different_limbs_and_takes_less_time_than_ticks() {
     }
     assert!(durations[1] < durations[0], "{durations:?}");
 }
+
+fn span(report: &chauffeur_interpreter::ExecReport, action: &str) -> (f64, f64) {
+    let unit = report
+        .executed
+        .iter()
+        .find(|u| u.action == action)
+        .unwrap_or_else(|| panic!("{action} did not run: {:?}", report.executed));
+    (unit.start_s, unit.end_s)
+}
+
+#[test]
+fn async_lets_a_limb_go_ahead_of_another_s_earlier_tick_but_not_past_an_event() {
+    let (_, bindings) = load();
+    // Ticks: [RFB], [BP, PL1]. The hand has nothing to wait for in async timing.
+    let free = plan(&bindings, None, &["brake.RFB", "brake.BP", "wheel.PL1"]);
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&free, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert_eq!(span(&report, "wheel.PL1").0, 0.0);
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&free, &bindings, &mut plant, Timing::Ticks);
+    assert!(span(&report, "wheel.PL1").0 >= span(&report, "brake.RFB").1);
+    // An event between them is a barrier in both timings.
+    let barred = plan(&bindings, None, &["brake.RFB", "wheel.BRK", "wheel.PL1"]);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&barred, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{:?}", report.faults);
+        let (rfb, brk, pl1) = (
+            span(&report, "brake.RFB"),
+            span(&report, "wheel.BRK"),
+            span(&report, "wheel.PL1"),
+        );
+        assert!(
+            rfb.1 > 0.0 && brk.0 >= rfb.1 && pl1.0 >= brk.1,
+            "{timing:?}: {rfb:?} {brk:?} {pl1:?}"
+        );
+    }
+}
+
+#[test]
+fn terminals_a_shared_command_dispatches_are_barriers() {
+    use chauffeur_grammar::generator::{Config, FirstPolicy};
+    use chauffeur_grammar::system::SystemGenerator;
+    use chauffeur_interpreter::exec::Origin;
+    let (system, bindings) = load();
+    let is_shared = |name: &String| system.targets(name).is_some_and(|t| t.len() > 1);
+    let mut generator =
+        SystemGenerator::new(&system, Config::default(), FirstPolicy).expect("generator");
+    let before = generator.snapshot();
+    let mut n_checked = 0;
+    for command in generator.planner_commands() {
+        generator.restore(&before);
+        let reaction = generator.react(&command).expect("reacts");
+        let task = PlannedTask::from_reaction(&system, Some(&command), &reaction);
+        let emitted: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
+        assert_eq!(emitted, reaction.emitted(), "{command}");
+        if !reaction.dispatched().iter().any(is_shared) {
+            continue;
+        }
+        n_checked += 1;
+        assert!(
+            task.emitted.iter().any(|e| e.origin == Origin::Shared),
+            "{command}"
+        );
+        let plan = Plan::new(
+            &bindings,
+            CockpitModel::default(),
+            std::slice::from_ref(&task),
+        );
+        for unit in plan.units() {
+            let shared = unit.terminals.iter().any(|t| {
+                task.emitted
+                    .iter()
+                    .any(|e| e.terminal == *t && e.origin == Origin::Shared)
+            });
+            assert!(!shared || unit.barrier, "{command}: {unit:?}");
+        }
+    }
+    assert!(
+        n_checked > 0,
+        "no planner command from the start dispatches a shared command"
+    );
+}

@@ -81,22 +81,15 @@ impl PlannedTask {
             } else {
                 Origin::Component
             };
-            for &terminal in &step.terminals {
+            // What a component emits for a shared command — before it, or forced right after
+            // it in eager mode — is all its answer to that command.
+            for &terminal in step.terminals.iter().chain(&step.forced) {
                 emitted.push(Emitted {
                     terminal: SystemTerminal {
                         component: step.component,
                         terminal,
                     },
                     origin,
-                });
-            }
-            for &terminal in &step.forced {
-                emitted.push(Emitted {
-                    terminal: SystemTerminal {
-                        component: step.component,
-                        terminal,
-                    },
-                    origin: Origin::Component,
                 });
             }
         }
@@ -162,15 +155,23 @@ impl Plan {
                 .unwrap_or_default();
             model.begin_task(&intent);
             let terminals: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
-            let shared = |t: SystemTerminal| {
-                task.emitted
-                    .iter()
-                    .any(|e| e.terminal == t && e.origin == Origin::Shared)
-            };
+            // The schedule keeps the emission order, tick after tick, and a terminal appears
+            // at most once in a tick: each tick's terminals are the next stretch of `emitted`.
+            let mut position = 0;
             for tick in schedule(&terminals, bindings) {
                 let bound: Vec<_> = tick.terminals.iter().map(|&t| bindings.get(t)).collect();
                 violations.extend(model.apply_tick(&bound));
                 let tick_index = ticks.len();
+                let origins = task
+                    .emitted
+                    .get(position..position + tick.terminals.len())
+                    .unwrap_or(&[]);
+                position += tick.terminals.len();
+                let shared = |t: SystemTerminal| {
+                    origins
+                        .iter()
+                        .any(|e| e.terminal == t && e.origin == Origin::Shared)
+                };
                 let mut grouped: Vec<SystemTerminal> = Vec::new();
                 for &terminal in &tick.terminals {
                     if grouped.contains(&terminal) {
