@@ -53,7 +53,7 @@ fn run(
         timing,
         ..ExecConfig::default()
     };
-    execute(plan, bindings, plant, &config)
+    execute(plan, bindings, plant, &config).expect("a valid configuration")
 }
 
 /// One step left with both hands (the task `TurnLeft` means 15° left).
@@ -444,5 +444,125 @@ fn terminals_a_shared_command_dispatches_are_barriers() {
     assert!(
         n_checked > 0,
         "no planner command from the start dispatches a shared command"
+    );
+}
+
+#[test]
+fn a_configuration_out_of_range_is_refused_naming_the_field_and_the_range() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    for (config, message) in [
+        (
+            ExecConfig {
+                control_period_s: 0.0,
+                ..ExecConfig::default()
+            },
+            "`control_period_s` is 0, expected a period within 0.0001..1 s",
+        ),
+        (
+            ExecConfig {
+                wheel_tolerance_deg: f64::NAN,
+                ..ExecConfig::default()
+            },
+            "`wheel_tolerance_deg` is NaN, expected an angle within 0..360°",
+        ),
+        (
+            ExecConfig {
+                max_duration_s: -1.0,
+                ..ExecConfig::default()
+            },
+            "`max_duration_s` is -1, expected a duration within 0..86400 s",
+        ),
+    ] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let error = execute(&plan, &bindings, &mut plant, &config).expect_err("refused");
+        assert_eq!(error.to_string(), message);
+        assert_eq!(plant.time_s(), 0.0, "nothing ran");
+    }
+}
+
+#[test]
+fn a_run_longer_than_its_limit_stops_with_a_fault() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let config = ExecConfig {
+        max_duration_s: 0.5,
+        ..ExecConfig::default()
+    };
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = execute(&plan, &bindings, &mut plant, &config).expect("valid");
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.kind, FaultKind::TooLong { limit_s: 0.5 });
+    assert!(fault.time_s > 0.5 && fault.time_s <= 0.52, "{fault:?}");
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PL1: the run has taken more than its limit of 0.5 s",
+            fault.time_s
+        )
+    );
+}
+
+/// A kinematic plant whose clock is stuck.
+struct StuckClock(KinematicPlant);
+
+impl Plant for StuckClock {
+    fn time_s(&self) -> f64 {
+        0.0
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.0.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.0.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.0.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.0.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.0.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.0.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.0.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.0.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.0.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.0.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        self.0.advance(dt_s)
+    }
+}
+
+#[test]
+fn a_plant_whose_time_stands_still_is_a_fault_not_a_hang() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    let mut plant = StuckClock(KinematicPlant::new(KinematicConfig::default()));
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(
+        fault.to_string(),
+        "at 0.000 s, -: the plant went unstable: its time went from 0 s to 0 s in a step of 0.01 s"
     );
 }

@@ -165,7 +165,7 @@ fn run(plan: &Plan, bindings: &BindingSet, timing: Timing) -> (ExecReport, [f64;
         timing,
         ..ExecConfig::default()
     };
-    let report = execute(plan, bindings, &mut plant, &config);
+    let report = execute(plan, bindings, &mut plant, &config).expect("a valid configuration");
     (report, plant.max_accel_mps2)
 }
 

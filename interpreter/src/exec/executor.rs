@@ -43,6 +43,77 @@ pub struct ExecConfig {
     pub wheel_tolerance_deg: f64,
     /// How far a pedal may be from the model's travel, fraction of full travel.
     pub travel_tolerance: f64,
+    /// The longest a run may take, simulated s: beyond, it stops with a fault.
+    pub max_duration_s: f64,
+}
+
+/// A setting of [`ExecConfig`] outside its range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecConfigError {
+    /// The field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The range accepted, in words.
+    pub expected: &'static str,
+}
+
+impl std::fmt::Display for ExecConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` is {}, expected {}",
+            self.field, self.value, self.expected
+        )
+    }
+}
+
+impl std::error::Error for ExecConfigError {}
+
+impl ExecConfig {
+    /// Checks every setting is finite and in its range.
+    pub fn check(&self) -> Result<(), ExecConfigError> {
+        let fields: [(&'static str, f64, f64, f64, &'static str); 4] = [
+            (
+                "control_period_s",
+                self.control_period_s,
+                1e-4,
+                1.0,
+                "a period within 0.0001..1 s",
+            ),
+            (
+                "wheel_tolerance_deg",
+                self.wheel_tolerance_deg,
+                0.0,
+                360.0,
+                "an angle within 0..360°",
+            ),
+            (
+                "travel_tolerance",
+                self.travel_tolerance,
+                0.0,
+                1.0,
+                "a fraction of full travel within 0..1",
+            ),
+            (
+                "max_duration_s",
+                self.max_duration_s,
+                0.0,
+                86_400.0,
+                "a duration within 0..86400 s",
+            ),
+        ];
+        for (field, value, low, high, expected) in fields {
+            if !(value.is_finite() && (low..=high).contains(&value)) {
+                return Err(ExecConfigError {
+                    field,
+                    value,
+                    expected,
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for ExecConfig {
@@ -52,6 +123,7 @@ impl Default for ExecConfig {
             control_period_s: 0.01,
             wheel_tolerance_deg: 2.0,
             travel_tolerance: 0.05,
+            max_duration_s: 3600.0,
         }
     }
 }
@@ -82,6 +154,10 @@ pub struct TurnFigures {
     pub max_arc_progress_difference_deg: f64,
     /// The largest difference between any turn's reference and the sensed wheel, degrees.
     pub max_tracking_error_deg: f64,
+    /// The largest slip of a hand along the rim in any turn, degrees.
+    pub max_rim_slip_deg: f64,
+    /// The largest force a grip carried in any turn, N.
+    pub max_grip_force_n: f64,
 }
 
 /// What a run did.
@@ -194,8 +270,18 @@ fn compare(
 }
 
 /// Runs `plan` on `plant` (from its current state) until every unit has finished or the
-/// first fault.
+/// first fault; refuses a configuration out of range.
 pub fn execute(
+    plan: &Plan,
+    bindings: &BindingSet,
+    plant: &mut dyn Plant,
+    config: &ExecConfig,
+) -> Result<ExecReport, ExecConfigError> {
+    config.check()?;
+    Ok(run(plan, bindings, plant, config))
+}
+
+fn run(
     plan: &Plan,
     bindings: &BindingSet,
     plant: &mut dyn Plant,
@@ -293,6 +379,10 @@ pub fn execute(
                             figures.max_tracking_error_deg = figures
                                 .max_tracking_error_deg
                                 .max(turn.max_tracking_error_deg());
+                            figures.max_rim_slip_deg =
+                                figures.max_rim_slip_deg.max(turn.max_rim_slip_deg());
+                            figures.max_grip_force_n =
+                                figures.max_grip_force_n.max(turn.max_grip_force_n());
                         }
                         report.executed.push(ExecutedUnit {
                             unit: u,
@@ -326,7 +416,36 @@ pub fn execute(
         if n_done == n {
             break;
         }
-        for event in plant.advance(dt) {
+        if now - report.start_s > config.max_duration_s {
+            let action = (0..n)
+                .find(|&u| matches!(states[u], State::Running { .. }))
+                .map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
+            fail(
+                &mut report,
+                now,
+                action,
+                FaultKind::TooLong {
+                    limit_s: config.max_duration_s,
+                },
+            );
+            return report;
+        }
+        let events = plant.advance(dt);
+        if plant.time_s().partial_cmp(&now) != Some(std::cmp::Ordering::Greater) {
+            fail(
+                &mut report,
+                now,
+                "-".into(),
+                FaultKind::Instability {
+                    what: format!(
+                        "its time went from {now} s to {} s in a step of {dt} s",
+                        plant.time_s()
+                    ),
+                },
+            );
+            return report;
+        }
+        for event in events {
             let time_s = plant.time_s();
             match event {
                 PlantEvent::Capture { .. } => {}

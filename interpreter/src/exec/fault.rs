@@ -115,6 +115,11 @@ pub enum FaultKind {
         /// How far from its grip point it was pulled, m.
         distance_m: f64,
     },
+    /// The run took longer than the executor allows.
+    TooLong {
+        /// The limit, s.
+        limit_s: f64,
+    },
     /// The plant went unstable.
     Instability {
         /// What went wrong, in words.
@@ -278,6 +283,9 @@ impl fmt::Display for Fault {
                 limb.as_str(),
                 control.as_str()
             ),
+            FaultKind::TooLong { limit_s } => {
+                write!(f, "the run has taken more than its limit of {limit_s} s")
+            }
             FaultKind::Instability { what } => write!(f, "the plant went unstable: {what}"),
             FaultKind::Disagreement(mismatch) => {
                 write!(f, "the plant disagrees with the model: {mismatch}")

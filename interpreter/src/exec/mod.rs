@@ -33,7 +33,9 @@ pub mod stalk;
 pub mod trajectory;
 pub mod turn;
 
-pub use executor::{execute, ExecConfig, ExecReport, ExecutedUnit, Timing, TurnFigures};
+pub use executor::{
+    execute, ExecConfig, ExecConfigError, ExecReport, ExecutedUnit, Timing, TurnFigures,
+};
 pub use fault::{Fault, FaultKind, Mismatch};
 pub use module::{Module, Status};
 pub use plan::{Emitted, Origin, Plan, PlannedTask, PlannedTick, Unit};

@@ -5,8 +5,9 @@
 //! longest any member needs for its arc under its limits (or the nominal one, if longer).
 //!
 //! Measured while it runs: the largest difference between the hands' arc progress (each
-//! hand's sensed angle on the rim from where it started) and the largest difference between
-//! the reference and the sensed wheel angle.
+//! hand's sensed angle on the rim from where it started), the largest difference between the
+//! reference and the sensed wheel angle, each hand's slip along the rim (its angle against
+//! its grip's) and the largest force a grip carried.
 
 use super::fault::{FaultKind, Mismatch};
 use super::module::{Status, TIMEOUT_MARGIN_S};
@@ -35,6 +36,8 @@ pub struct Turn {
     goal_rad: f64,
     max_progress_difference_rad: f64,
     max_tracking_error_rad: f64,
+    max_rim_slip_rad: f64,
+    max_grip_force_n: f64,
 }
 
 /// `angle` moved by whole turns to lie within half a turn of `near`.
@@ -83,6 +86,8 @@ impl Turn {
             goal_rad,
             max_progress_difference_rad: 0.0,
             max_tracking_error_rad: 0.0,
+            max_rim_slip_rad: 0.0,
+            max_grip_force_n: 0.0,
         })
     }
 
@@ -101,6 +106,18 @@ impl Turn {
     /// degrees.
     pub fn max_tracking_error_deg(&self) -> f64 {
         self.max_tracking_error_rad.to_degrees()
+    }
+
+    /// The largest distance along the rim between a hand and its grip point (where the grip
+    /// should be at the sensed wheel angle) so far, degrees.
+    pub fn max_rim_slip_deg(&self) -> f64 {
+        self.max_rim_slip_rad.to_degrees()
+    }
+
+    /// The largest force a hand's grip carried so far, N (on a two-hand turn, what the hands
+    /// squeeze or pull the rim with).
+    pub fn max_grip_force_n(&self) -> f64 {
+        self.max_grip_force_n
     }
 
     /// The hands.
@@ -124,6 +141,13 @@ impl Turn {
             self.max_progress_difference_rad = self.max_progress_difference_rad.max(most - least);
         }
         let wheel = plant.controls().wheel_angle_rad;
+        for hand in &self.hands {
+            let now = geometry.rim_angle_of(plant.limb(hand.limb).position);
+            let grip = hand.offset_rad + wheel;
+            let slip = (now - unwrap_near(grip, now)).abs();
+            self.max_rim_slip_rad = self.max_rim_slip_rad.max(slip);
+            self.max_grip_force_n = self.max_grip_force_n.max(plant.contact_force_n(hand.limb));
+        }
         let error = (self.reference.at(elapsed_s).p - wheel).abs();
         self.max_tracking_error_rad = self.max_tracking_error_rad.max(error);
         wheel
