@@ -566,3 +566,31 @@ fn a_plant_whose_time_stands_still_is_a_fault_not_a_hang() {
         "at 0.000 s, -: the plant went unstable: its time went from 0 s to 0 s in a step of 0.01 s"
     );
 }
+
+#[test]
+fn a_hand_left_out_of_a_turn_holds_the_wheel_back_and_the_turn_times_out() {
+    let (_, bindings) = load();
+    let task = PlannedTask::new(
+        Some("TurnLeft"),
+        &terminals(&bindings, &["wheel.PL1", "wheel.PR1", "wheel.LWL"]),
+    );
+    let plan = Plan::new(&bindings, CockpitModel::default(), &[task]);
+    // The model calls it unsynchronized; the plant cannot do it either.
+    assert!(plan
+        .violations()
+        .iter()
+        .any(|v| v.kind == chauffeur_interpreter::ViolationKind::Unsynchronized));
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.action, "wheel.LWL");
+    // The right hand, told to stay, holds the rim where it is: the wheel goes no further than
+    // the left hand's one step a period beyond the mean of the two.
+    assert!(
+        matches!(fault.kind, FaultKind::MotionTimeout { limb: Limb::LeftHand, mismatch: Mismatch::WheelAngle { expected_deg, measured_deg } }
+            if (expected_deg - 15.0).abs() < 1e-9 && measured_deg < 5.0),
+        "{fault:?}"
+    );
+}
