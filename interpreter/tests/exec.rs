@@ -116,6 +116,7 @@ fn a_group_turn_takes_its_slowest_hand_s_time_and_the_hands_stay_together() {
         .find(|u| u.action == "wheel.LWL+wheel.RWL")
         .expect("a group turn ran");
     assert!(turn.planned_s >= slowest - 1e-9, "{turn:?} vs {slowest}");
+    eprintln!("{turn:?}: {:?}", report.turns);
     assert!(
         report.turns.max_arc_progress_difference_deg <= 2.0,
         "{:?}",

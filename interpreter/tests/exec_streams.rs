@@ -272,7 +272,7 @@ fn check_stream(seed: u64, n_tasks: usize) -> Result<Figures, TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
 
     #[test]
     fn random_valid_streams_execute_without_fault(seed in 0u64..1_000_000, n_tasks in 1usize..8) {
