@@ -101,10 +101,13 @@ fn random_stream(
     tasks
 }
 
-/// The kinematic plant, recording each limb's largest acceleration over the run.
+/// The kinematic plant, recording each limb's largest acceleration over the run and every
+/// period at which a control was held by more limbs than it takes (two hands on the wheel,
+/// one limb on anything else).
 struct Recording {
     plant: KinematicPlant,
     max_accel_mps2: [f64; 4],
+    overheld: Vec<(f64, Control)>,
 }
 
 impl Plant for Recording {
@@ -152,6 +155,16 @@ impl Plant for Recording {
             let a = self.plant.limb(limb).acceleration.norm();
             self.max_accel_mps2[limb.index()] = self.max_accel_mps2[limb.index()].max(a);
         }
+        for control in Control::ALL {
+            let holders = Limb::ALL
+                .into_iter()
+                .filter(|&l| self.plant.grasp(l).control() == Some(control))
+                .count();
+            let room = if control == Control::Wheel { 2 } else { 1 };
+            if holders > room {
+                self.overheld.push((self.plant.time_s(), control));
+            }
+        }
         events
     }
 }
@@ -160,12 +173,15 @@ fn run(plan: &Plan, bindings: &BindingSet, timing: Timing) -> (ExecReport, [f64;
     let mut plant = Recording {
         plant: KinematicPlant::new(KinematicConfig::default()),
         max_accel_mps2: [0.0; 4],
+        overheld: Vec::new(),
     };
     let config = ExecConfig {
         timing,
         ..ExecConfig::default()
     };
     let report = execute(plan, bindings, &mut plant, &config).expect("a valid configuration");
+    // One limb holds one control by the plant's types; no control has more holders than room.
+    assert!(plant.overheld.is_empty(), "{:?}", plant.overheld);
     (report, plant.max_accel_mps2)
 }
 
