@@ -595,3 +595,130 @@ fn a_hand_left_out_of_a_turn_holds_the_wheel_back_and_the_turn_times_out() {
         "{fault:?}"
     );
 }
+
+/// A kinematic plant whose right hand loses its grip on the wheel, up to `n_slips` times,
+/// each time the wheel has turned 2° since that hand last took hold.
+struct WeakGrip {
+    plant: KinematicPlant,
+    n_slips: usize,
+    held_at_rad: Option<f64>,
+}
+
+impl Plant for WeakGrip {
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.plant.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = self.plant.advance(dt_s);
+        let wheel = self.plant.controls().wheel_angle_rad;
+        let holds = self.plant.grasp(Limb::RightHand).control() == Some(Control::Wheel);
+        match (holds, self.held_at_rad) {
+            (true, None) => self.held_at_rad = Some(wheel),
+            (true, Some(at)) if self.n_slips > 0 && (wheel - at).abs() >= 2f64.to_radians() => {
+                self.plant.release(Limb::RightHand);
+                self.n_slips -= 1;
+                self.held_at_rad = None;
+                events.push(PlantEvent::Slip {
+                    limb: Limb::RightHand,
+                    control: Control::Wheel,
+                    distance_m: 0.0,
+                });
+            }
+            (false, _) => self.held_at_rad = None,
+            _ => {}
+        }
+        events
+    }
+}
+
+#[test]
+fn a_slip_in_a_turn_is_regrabbed_at_the_nearest_point_and_the_turn_completes() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = WeakGrip {
+            plant: KinematicPlant::new(KinematicConfig::default()),
+            n_slips: 1,
+            held_at_rad: None,
+        };
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(report.n_regrabs, 1);
+        let turn = report
+            .executed
+            .iter()
+            .find(|u| u.action == "wheel.LWL+wheel.RWL")
+            .expect("the turn ran");
+        assert_eq!(turn.n_regrabs, 1);
+        let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+        assert!((wheel_deg - 15.0).abs() <= 0.5, "{wheel_deg}");
+        assert!(
+            report.turns.max_arc_progress_difference_deg <= 2.0,
+            "{:?}",
+            report.turns
+        );
+    }
+}
+
+#[test]
+fn a_turn_that_keeps_slipping_is_a_fault_after_its_regrabs() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut plant = WeakGrip {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        n_slips: 10,
+        held_at_rad: None,
+    };
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(
+        report.n_regrabs,
+        chauffeur_interpreter::exec::turn::MAX_REGRABS
+    );
+    assert_eq!(fault.action, "wheel.LWL+wheel.RWL");
+    assert_eq!(
+        fault.kind,
+        FaultKind::Slip {
+            limb: Limb::RightHand,
+            control: Control::Wheel,
+            distance_m: 0.0
+        }
+    );
+}

@@ -18,7 +18,7 @@
 use super::fault::{Fault, FaultKind, Mismatch};
 use super::module::{Module, Status};
 use super::plan::Plan;
-use crate::action::{Control, Limb};
+use crate::action::{Action, Control, Grip, Limb};
 use crate::binding::BindingSet;
 use crate::model::{CockpitModel, Hold};
 use crate::plant::{Plant, PlantEvent};
@@ -141,6 +141,8 @@ pub struct ExecutedUnit {
     pub end_s: f64,
     /// Its planned duration, s.
     pub planned_s: f64,
+    /// Regrabs it made to correct slips.
+    pub n_regrabs: usize,
 }
 
 /// What a turn measured.
@@ -173,6 +175,8 @@ pub struct ExecReport {
     pub end_s: f64,
     /// Model-against-plant comparisons made.
     pub n_comparisons: usize,
+    /// Regrabs made to correct slips.
+    pub n_regrabs: usize,
     /// The turns' figures.
     pub turns: TurnFigures,
 }
@@ -300,12 +304,24 @@ fn run(
         })
         .collect();
     let mut states: Vec<State> = (0..n).map(|_| State::Pending).collect();
+    // Where a hand may regrab the rim: every grab of the wheel at a placed point.
+    let wheel_grips: Vec<(Limb, Grip)> = bindings
+        .iter()
+        .filter(|b| b.control == Control::Wheel)
+        .filter_map(|b| match (b.limb(), b.action()) {
+            (Some(limb), Some(Action::Grab(grip))) if grip.rim_angle_deg.is_some() => {
+                Some((limb, grip.clone()))
+            }
+            _ => None,
+        })
+        .collect();
     let mut report = ExecReport {
         executed: Vec::new(),
         faults: Vec::new(),
         start_s: plant.time_s(),
         end_s: plant.time_s(),
         n_comparisons: 0,
+        n_regrabs: 0,
         turns: TurnFigures::default(),
     };
     let dt = config.control_period_s;
@@ -337,7 +353,7 @@ fn run(
                         .iter()
                         .map(|&t| bindings.get(t))
                         .collect();
-                    match Module::start(&bound, plant) {
+                    match Module::start(&bound, plant, &wheel_grips) {
                         Ok(module) => {
                             states[u] = State::Running {
                                 module,
@@ -390,6 +406,7 @@ fn run(
                             start_s,
                             end_s: now,
                             planned_s: module.planned_s(),
+                            n_regrabs: module.turn().map_or(0, |t| t.n_regrabs()),
                         });
                         states[u] = State::Done;
                         n_done += 1;
@@ -454,8 +471,21 @@ fn run(
                     control,
                     distance_m,
                 } => {
-                    let action = running_unit_of(plan, &states, limb)
-                        .map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
+                    let running = running_unit_of(plan, &states, limb);
+                    // A turn corrects a slip itself (the grammar never hears of it).
+                    if let Some(u) = running {
+                        if let State::Running { module, start_s } = &mut states[u] {
+                            let elapsed_s = time_s - *start_s;
+                            if let Some(turn) = module.turn_mut() {
+                                if turn.regrab(plant, limb, elapsed_s) {
+                                    report.n_regrabs += 1;
+                                    continue;
+                                }
+                            }
+                        }
+                    }
+                    let action =
+                        running.map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
                     fail(
                         &mut report,
                         time_s,

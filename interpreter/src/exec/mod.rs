@@ -16,7 +16,8 @@
 //! (and the model's time-based rules) uses; the limits give the shortest the limb can do it
 //! in. The executed duration is the longer of the two (docs/bindings-file.md says why).
 //!
-//! Not here: corrections after a slip (a regrab) and anything of physics: a slip is a fault.
+//! Corrections the grammar never sees: a turn whose hand slips regrabs and resumes (see
+//! [`turn`]); a slip anywhere else is a fault. Not here: anything of physics.
 
 pub mod event;
 pub mod executor;

@@ -6,7 +6,7 @@ use super::{
     event::Event, grab::Grab, handbrake::HandbrakeWork, hold::HoldStill, lever::LeverShift,
     press::Press, release::Release, stalk::StalkMove, turn::Turn,
 };
-use crate::action::{Action, Binding, Control, Limb};
+use crate::action::{Action, Binding, Control, Grip, Limb};
 use crate::plant::{Grasp, Plant};
 
 /// Where an action is after a step.
@@ -65,7 +65,12 @@ pub enum Module {
 impl Module {
     /// Starts the action of `bindings` (one binding, or every member of a synchronized group,
     /// all on one control) from the plant's sensed state.
-    pub fn start(bindings: &[&Binding], plant: &mut dyn Plant) -> Result<Module, FaultKind> {
+    /// `wheel_grips` are every hand's grab points on the rim, where a turn may regrab.
+    pub fn start(
+        bindings: &[&Binding],
+        plant: &mut dyn Plant,
+        wheel_grips: &[(Limb, Grip)],
+    ) -> Result<Module, FaultKind> {
         let Some(first) = bindings.first() else {
             return Ok(Module::Event(Event));
         };
@@ -83,7 +88,13 @@ impl Module {
             }
             Action::Turn { arc_deg } => {
                 let hands: Vec<Limb> = bindings.iter().filter_map(|b| b.limb()).collect();
-                Module::Turn(Turn::start(plant, &hands, arc_deg.to_radians(), nominal_s)?)
+                Module::Turn(Turn::start(
+                    plant,
+                    &hands,
+                    arc_deg.to_radians(),
+                    nominal_s,
+                    wheel_grips,
+                )?)
             }
             Action::Press(motion) => {
                 Module::Press(Press::start(plant, limb, control, *motion, nominal_s)?)
@@ -132,6 +143,14 @@ impl Module {
 
     /// The turn's figures, for a turn.
     pub fn turn(&self) -> Option<&Turn> {
+        match self {
+            Module::Turn(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// The turn, to correct it, for a turn.
+    pub fn turn_mut(&mut self) -> Option<&mut Turn> {
         match self {
             Module::Turn(m) => Some(m),
             _ => None,

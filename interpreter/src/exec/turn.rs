@@ -4,28 +4,49 @@
 //! hands stay coupled for the whole motion, not only at the start. The duration is the
 //! longest any member needs for its arc under its limits (or the nominal one, if longer).
 //!
+//! A correction the grammar never sees: when a hand's grip slips, the others hold the wheel
+//! where it is, the hand regrabs at its grab point nearest where it is on the rim (a
+//! [`Grab`]), and the turn resumes with what was left of the arc, re-planned from the sensed
+//! angle. At most [`MAX_REGRABS`] per turn; one more slip is a fault.
+//!
 //! Measured while it runs: the largest difference between the hands' arc progress (each
-//! hand's sensed angle on the rim from where it started), the largest difference between the
-//! reference and the sensed wheel angle, each hand's slip along the rim (its angle against
-//! its grip's) and the largest force a grip carried.
+//! hand's sensed angle on the rim from where the current reference started), the largest
+//! difference between the reference and the sensed wheel angle, each hand's slip along the
+//! rim (its angle against its grip's) and the largest force a grip carried.
 
 use super::fault::{FaultKind, Mismatch};
+use super::grab::Grab;
 use super::module::{Status, TIMEOUT_MARGIN_S};
 use super::trajectory::{min_duration_s, Quintic};
-use crate::action::{Control, Limb};
-use crate::plant::{Grasp, LimbCommand, Plant};
+use crate::action::{Control, Grip, Limb};
+use crate::plant::{Grasp, LimbCommand, Plant, Vec3};
 use std::f64::consts::TAU;
 
 /// How near its goal the wheel must be for the turn to be done, rad (0.5°).
 const GOAL_TOLERANCE_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
+
+/// How many regrabs one turn may make.
+pub const MAX_REGRABS: usize = 3;
 
 #[derive(Clone, Debug)]
 struct Hand {
     limb: Limb,
     /// The grip's angle on the rim relative to the wheel, rad.
     offset_rad: f64,
-    /// The hand's sensed angle on the rim at the start, rad.
+    /// The hand's sensed angle on the rim when the current reference started, rad.
     start_rad: f64,
+}
+
+#[derive(Clone, Debug)]
+enum Phase {
+    /// Following the reference, which started at this elapsed time.
+    Turning { since_s: f64 },
+    /// A hand regrabbing since this elapsed time, the others holding the wheel.
+    Regrabbing {
+        limb: Limb,
+        grab: Box<Grab>,
+        since_s: f64,
+    },
 }
 
 /// A running turn.
@@ -34,6 +55,13 @@ pub struct Turn {
     hands: Vec<Hand>,
     reference: Quintic,
     goal_rad: f64,
+    arc_rad: f64,
+    nominal_s: f64,
+    phase: Phase,
+    /// Every hand's grab points on the rim, for a regrab.
+    grips: Vec<(Limb, Grip)>,
+    n_regrabs: usize,
+    planned_s: f64,
     max_progress_difference_rad: f64,
     max_tracking_error_rad: f64,
     max_rim_slip_rad: f64,
@@ -45,17 +73,30 @@ fn unwrap_near(angle: f64, near: f64) -> f64 {
     angle + TAU * ((near - angle) / TAU).round()
 }
 
+/// The minimum-jerk wheel-angle reference from the sensed angle to `goal`, slow enough for
+/// every hand.
+fn reference(plant: &dyn Plant, hands: &[Hand], goal_rad: f64, nominal_s: f64) -> Quintic {
+    let from = plant.controls().wheel_angle_rad;
+    let arc_m = (goal_rad - from).abs() * plant.geometry().rim_radius_m;
+    let duration_s = hands
+        .iter()
+        .map(|h| min_duration_s(arc_m, plant.limits(h.limb)))
+        .fold(nominal_s, f64::max);
+    Quintic::rest_to_rest(from, goal_rad, duration_s)
+}
+
 impl Turn {
-    /// Plans the turn from the sensed wheel angle; every hand must hold the rim.
+    /// Plans the turn from the sensed wheel angle; every hand must hold the rim. `grips` are
+    /// the grab points a hand may regrab at (each limb's wheel grabs with a rim angle).
     pub fn start(
         plant: &dyn Plant,
         hands: &[Limb],
         arc_rad: f64,
         nominal_s: f64,
+        grips: &[(Limb, Grip)],
     ) -> Result<Turn, FaultKind> {
         let geometry = plant.geometry();
         let mut members = Vec::with_capacity(hands.len());
-        let mut duration_s = nominal_s;
         for &limb in hands {
             match plant.grasp(limb) {
                 Grasp::Holding {
@@ -75,15 +116,23 @@ impl Turn {
                     })
                 }
             }
-            let arc_m = arc_rad.abs() * geometry.rim_radius_m;
-            duration_s = duration_s.max(min_duration_s(arc_m, plant.limits(limb)));
         }
-        let from = plant.controls().wheel_angle_rad;
-        let goal_rad = from + arc_rad;
+        let goal_rad = plant.controls().wheel_angle_rad + arc_rad;
+        let reference = reference(plant, &members, goal_rad, nominal_s);
         Ok(Turn {
             hands: members,
-            reference: Quintic::rest_to_rest(from, goal_rad, duration_s),
+            planned_s: reference.duration_s(),
+            reference,
             goal_rad,
+            arc_rad,
+            nominal_s,
+            phase: Phase::Turning { since_s: 0.0 },
+            grips: grips
+                .iter()
+                .filter(|(limb, grip)| hands.contains(limb) && grip.rim_angle_deg.is_some())
+                .cloned()
+                .collect(),
+            n_regrabs: 0,
             max_progress_difference_rad: 0.0,
             max_tracking_error_rad: 0.0,
             max_rim_slip_rad: 0.0,
@@ -91,9 +140,14 @@ impl Turn {
         })
     }
 
-    /// The planned duration, s.
+    /// The planned duration, s (growing with each regrab).
     pub fn planned_s(&self) -> f64 {
-        self.reference.duration_s()
+        self.planned_s
+    }
+
+    /// Regrabs made.
+    pub fn n_regrabs(&self) -> usize {
+        self.n_regrabs
     }
 
     /// The largest difference between two hands' arc progress so far, degrees (0 for one
@@ -125,15 +179,63 @@ impl Turn {
         self.hands.iter().map(|h| h.limb).collect()
     }
 
-    fn measure(&mut self, plant: &dyn Plant, elapsed_s: f64) -> f64 {
+    /// A hand's grip slipped `elapsed_s` into the turn: the others hold the wheel and the hand
+    /// regrabs at its nearest grab point. Refused (the slip stays a fault) for a hand not in
+    /// the turn, a second slip during a regrab, past [`MAX_REGRABS`], or with no grab point.
+    pub fn regrab(&mut self, plant: &mut dyn Plant, limb: Limb, elapsed_s: f64) -> bool {
+        if !matches!(self.phase, Phase::Turning { .. })
+            || self.n_regrabs >= MAX_REGRABS
+            || !self.hands.iter().any(|h| h.limb == limb)
+        {
+            return false;
+        }
         let geometry = plant.geometry();
+        let here = geometry.rim_angle_of(plant.limb(limb).position);
+        let off = |grip: &Grip| {
+            let angle = grip.rim_angle_deg.unwrap_or(0.0).to_radians();
+            (unwrap_near(angle, here) - here).abs()
+        };
+        let Some(grip) = self
+            .grips
+            .iter()
+            .filter(|(l, _)| *l == limb)
+            .map(|(_, g)| g)
+            .min_by(|a, b| off(a).total_cmp(&off(b)))
+            .cloned()
+        else {
+            return false;
+        };
+        let Ok(grab) = Grab::start(plant, limb, Control::Wheel, &grip, 0.0) else {
+            return false;
+        };
+        for hand in self.hands.iter().filter(|h| h.limb != limb) {
+            let position = plant.limb(hand.limb).position;
+            plant.command(
+                hand.limb,
+                LimbCommand::Point {
+                    position,
+                    velocity: Vec3::ZERO,
+                },
+            );
+        }
+        self.planned_s = elapsed_s + grab.planned_s();
+        self.phase = Phase::Regrabbing {
+            limb,
+            grab: Box::new(grab),
+            since_s: elapsed_s,
+        };
+        self.n_regrabs += 1;
+        true
+    }
+
+    fn measure(&mut self, plant: &dyn Plant, since_s: f64, elapsed_s: f64) -> f64 {
+        let geometry = plant.geometry();
+        let t = elapsed_s - since_s;
+        let progressed = self.reference.at(t).p - self.reference.at(0.0).p;
         let (mut least, mut most) = (f64::INFINITY, f64::NEG_INFINITY);
         for hand in &self.hands {
             let now = geometry.rim_angle_of(plant.limb(hand.limb).position);
-            let progress = unwrap_near(
-                now - hand.start_rad,
-                self.reference.at(elapsed_s).p - self.reference.at(0.0).p,
-            );
+            let progress = unwrap_near(now - hand.start_rad, progressed);
             least = least.min(progress);
             most = most.max(progress);
         }
@@ -148,14 +250,63 @@ impl Turn {
             self.max_rim_slip_rad = self.max_rim_slip_rad.max(slip);
             self.max_grip_force_n = self.max_grip_force_n.max(plant.contact_force_n(hand.limb));
         }
-        let error = (self.reference.at(elapsed_s).p - wheel).abs();
+        let error = (self.reference.at(t).p - wheel).abs();
         self.max_tracking_error_rad = self.max_tracking_error_rad.max(error);
         wheel
     }
 
     /// One period.
     pub fn step(&mut self, plant: &mut dyn Plant, elapsed_s: f64, dt_s: f64) -> Status {
-        let wheel = self.measure(plant, elapsed_s);
+        match &mut self.phase {
+            Phase::Regrabbing {
+                limb,
+                grab,
+                since_s,
+            } => match grab.step(plant, elapsed_s - *since_s, dt_s) {
+                Status::Running => Status::Running,
+                Status::Failed(fault) => Status::Failed(fault),
+                Status::Done => {
+                    let limb = *limb;
+                    if let Grasp::Holding {
+                        rim_offset_rad: Some(offset),
+                        ..
+                    } = plant.grasp(limb)
+                    {
+                        if let Some(hand) = self.hands.iter_mut().find(|h| h.limb == limb) {
+                            hand.offset_rad = offset;
+                        }
+                    }
+                    self.resume(plant, elapsed_s);
+                    self.turning_step(plant, elapsed_s, dt_s)
+                }
+            },
+            Phase::Turning { .. } => self.turning_step(plant, elapsed_s, dt_s),
+        }
+    }
+
+    /// Re-plans what is left of the arc from the sensed angle, from every hand's grip now.
+    fn resume(&mut self, plant: &dyn Plant, elapsed_s: f64) {
+        let geometry = plant.geometry();
+        for hand in &mut self.hands {
+            hand.start_rad = geometry.rim_angle_of(plant.limb(hand.limb).position);
+        }
+        let left = plant.controls().wheel_angle_rad - self.goal_rad;
+        let nominal = if self.arc_rad == 0.0 {
+            0.0
+        } else {
+            self.nominal_s * (left / self.arc_rad).abs()
+        };
+        self.reference = reference(plant, &self.hands, self.goal_rad, nominal);
+        self.planned_s = elapsed_s + self.reference.duration_s();
+        self.phase = Phase::Turning { since_s: elapsed_s };
+    }
+
+    fn turning_step(&mut self, plant: &mut dyn Plant, elapsed_s: f64, dt_s: f64) -> Status {
+        let since_s = match self.phase {
+            Phase::Turning { since_s } => since_s,
+            Phase::Regrabbing { since_s, .. } => since_s,
+        };
+        let wheel = self.measure(plant, since_s, elapsed_s);
         let Some(first) = self.hands.first().map(|h| h.limb) else {
             return Status::Done;
         };
@@ -168,12 +319,11 @@ impl Turn {
                 });
             }
         }
-        if elapsed_s + 1e-9 >= self.planned_s()
-            && (wheel - self.goal_rad).abs() <= GOAL_TOLERANCE_RAD
+        if elapsed_s + 1e-9 >= self.planned_s && (wheel - self.goal_rad).abs() <= GOAL_TOLERANCE_RAD
         {
             return Status::Done;
         }
-        if elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S {
+        if elapsed_s > self.planned_s + TIMEOUT_MARGIN_S {
             return Status::Failed(FaultKind::MotionTimeout {
                 limb: first,
                 mismatch: Mismatch::WheelAngle {
@@ -182,7 +332,7 @@ impl Turn {
                 },
             });
         }
-        let theta = self.reference.at(elapsed_s + dt_s);
+        let theta = self.reference.at(elapsed_s - since_s + dt_s);
         let geometry = plant.geometry().clone();
         for hand in &self.hands {
             let rim = hand.offset_rad + theta.p;
