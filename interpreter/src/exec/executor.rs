@@ -190,7 +190,7 @@ impl ExecReport {
 
 enum State {
     Pending,
-    Running { module: Module, start_s: f64 },
+    Running { module: Box<Module>, start_s: f64 },
     Done,
 }
 
@@ -356,7 +356,7 @@ fn run(
                     match Module::start(&bound, plant, &wheel_grips) {
                         Ok(module) => {
                             states[u] = State::Running {
-                                module,
+                                module: Box::new(module),
                                 start_s: now,
                             }
                         }
