@@ -43,6 +43,23 @@ fn plan(bindings: &BindingSet, command: Option<&str>, names: &[&str]) -> Plan {
     plan
 }
 
+/// The arc a bound turn terminal turns the wheel by, degrees.
+fn arc_deg(bindings: &BindingSet, name: &str) -> f64 {
+    match bindings.get(terminals(bindings, &[name])[0]).action() {
+        Some(chauffeur_interpreter::Action::Turn { arc_deg }) => *arc_deg,
+        other => panic!("{name} is not a turn: {other:?}"),
+    }
+}
+
+/// What a bound terminal is for: its binding's action.
+fn action(bindings: &BindingSet, name: &str) -> chauffeur_interpreter::Action {
+    bindings
+        .get(terminals(bindings, &[name])[0])
+        .action()
+        .cloned()
+        .unwrap_or_else(|| panic!("{name} is an event"))
+}
+
 fn run(
     plan: &Plan,
     bindings: &BindingSet,
@@ -76,7 +93,7 @@ fn a_two_hand_turn_keeps_the_hands_coupled_and_ends_where_the_model_says() {
         assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
         assert_eq!(report.executed.len(), plan.units().len());
         let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
-        let arc = 15.0; // one LWL+RWL step of the bound arc
+        let arc = arc_deg(&bindings, "wheel.LWL"); // one LWL+RWL step of the bound arc
         assert!((wheel_deg - arc).abs() <= 0.5, "{timing:?}: {wheel_deg}");
         assert_eq!(report.turns.n_group_turns, 1);
         assert!(
@@ -100,7 +117,7 @@ fn a_group_turn_takes_its_slowest_hand_s_time_and_the_hands_stay_together() {
     let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
     let mut config = KinematicConfig::default();
     // The right hand at a fifth of the left's speed: a 15° arc of the 0.185 m rim is 48 mm,
-    // 0.45 s at 0.2 m/s (min-jerk peak 1.875 d/T), longer than the nominal 0.5 s.
+    // 0.91 s at 0.1 m/s (min-jerk peak 1.875 d/T), longer than the nominal 0.5 s.
     config.limits[Limb::RightHand.index()] = LimbLimits {
         max_speed_mps: 0.1,
         max_accel_mps2: 3.0,
@@ -108,7 +125,8 @@ fn a_group_turn_takes_its_slowest_hand_s_time_and_the_hands_stay_together() {
     let mut plant = KinematicPlant::new(config);
     let report = run(&plan, &bindings, &mut plant, Timing::Async);
     assert!(report.faults.is_empty(), "{:?}", report.faults);
-    let arc_m = 15f64.to_radians() * 0.185;
+    let arc_m = arc_deg(&bindings, "wheel.LWL").abs().to_radians()
+        * CockpitGeometry::default().rim_radius_m;
     let slowest = 1.875 * arc_m / 0.1;
     let turn = report
         .executed
@@ -136,7 +154,15 @@ fn a_press_reaches_the_bound_travel_and_holds_it() {
     let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
     assert!(report.faults.is_empty(), "{:?}", report.faults);
     let travel = plant.controls().travel(Control::Brake);
-    assert!((travel - 2.0 * 0.3333).abs() <= 0.03, "{travel}");
+    let chauffeur_interpreter::Action::Press(chauffeur_interpreter::PedalMove::By(step)) =
+        action(&bindings, "brake.BP")
+    else {
+        panic!("brake.BP is not a press by a step")
+    };
+    assert!(
+        (travel - 2.0 * step).abs() <= 0.03,
+        "{travel} against {step}"
+    );
     let hold = report
         .executed
         .iter()
@@ -144,7 +170,13 @@ fn a_press_reaches_the_bound_travel_and_holds_it() {
         .expect("held");
     // The hold is time: exactly its binding's duration, to the control period.
     assert!(
-        (hold.end_s - hold.start_s - 1.0).abs() <= 0.01 + 1e-9,
+        (hold.end_s
+            - hold.start_s
+            - bindings
+                .get(terminals(&bindings, &["brake.BH"])[0])
+                .duration_s)
+            .abs()
+            <= 0.01 + 1e-9,
         "{hold:?}"
     );
 }
@@ -591,7 +623,7 @@ fn a_hand_left_out_of_a_turn_holds_the_wheel_back_and_the_turn_times_out() {
     // the left hand's one step a period beyond the mean of the two.
     assert!(
         matches!(fault.kind, FaultKind::MotionTimeout { limb: Limb::LeftHand, mismatch: Mismatch::WheelAngle { expected_deg, measured_deg } }
-            if (expected_deg - 15.0).abs() < 1e-9 && measured_deg < 5.0),
+            if (expected_deg - arc_deg(&bindings, "wheel.LWL")).abs() < 1e-9 && measured_deg < 5.0),
         "{fault:?}"
     );
 }
@@ -686,7 +718,8 @@ fn a_slip_in_a_turn_is_regrabbed_at_the_nearest_point_and_the_turn_completes() {
             .expect("the turn ran");
         assert_eq!(turn.n_regrabs, 1);
         let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
-        assert!((wheel_deg - 15.0).abs() <= 0.5, "{wheel_deg}");
+        let arc = arc_deg(&bindings, "wheel.LWL");
+        assert!((wheel_deg - arc).abs() <= 0.5, "{wheel_deg} against {arc}");
         assert!(
             report.turns.max_arc_progress_difference_deg <= 2.0,
             "{:?}",
