@@ -18,6 +18,7 @@
 use super::fault::{Fault, FaultKind, Mismatch};
 use super::module::{Module, Status};
 use super::plan::Plan;
+use super::turn::Turn;
 use crate::action::{Action, Control, Grip, Limb};
 use crate::binding::BindingSet;
 use crate::model::{CockpitModel, Hold};
@@ -160,6 +161,24 @@ pub struct TurnFigures {
     pub max_rim_slip_deg: f64,
     /// The largest force a grip carried in any turn, N.
     pub max_grip_force_n: f64,
+}
+
+impl TurnFigures {
+    /// Counts a finished turn in.
+    fn add(&mut self, turn: &Turn) {
+        self.n_turns += 1;
+        if turn.hands().len() > 1 {
+            self.n_group_turns += 1;
+        }
+        self.max_arc_progress_difference_deg = self
+            .max_arc_progress_difference_deg
+            .max(turn.max_progress_difference_deg());
+        self.max_tracking_error_deg = self
+            .max_tracking_error_deg
+            .max(turn.max_tracking_error_deg());
+        self.max_rim_slip_deg = self.max_rim_slip_deg.max(turn.max_rim_slip_deg());
+        self.max_grip_force_n = self.max_grip_force_n.max(turn.max_grip_force_n());
+    }
 }
 
 /// What a run did.
@@ -384,21 +403,7 @@ fn run(
                     }
                     Status::Done => {
                         if let Some(turn) = module.turn() {
-                            let figures = &mut report.turns;
-                            figures.n_turns += 1;
-                            if turn.hands().len() > 1 {
-                                figures.n_group_turns += 1;
-                            }
-                            figures.max_arc_progress_difference_deg = figures
-                                .max_arc_progress_difference_deg
-                                .max(turn.max_progress_difference_deg());
-                            figures.max_tracking_error_deg = figures
-                                .max_tracking_error_deg
-                                .max(turn.max_tracking_error_deg());
-                            figures.max_rim_slip_deg =
-                                figures.max_rim_slip_deg.max(turn.max_rim_slip_deg());
-                            figures.max_grip_force_n =
-                                figures.max_grip_force_n.max(turn.max_grip_force_n());
+                            report.turns.add(turn);
                         }
                         report.executed.push(ExecutedUnit {
                             unit: u,
