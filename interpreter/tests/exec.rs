@@ -755,3 +755,67 @@ fn a_turn_that_keeps_slipping_is_a_fault_after_its_regrabs() {
         }
     );
 }
+
+#[test]
+fn tasks_pushed_as_they_arrive_run_as_the_same_plan_would() {
+    use chauffeur_interpreter::exec::{Executor, Progress};
+    let (_, bindings) = load();
+    let turn = PlannedTask::new(Some("TurnLeft"), &terminals(&bindings, &TWO_HAND_TURN));
+    let brake = PlannedTask::new(None, &terminals(&bindings, &["brake.RFB", "brake.BP"]));
+    let config = ExecConfig {
+        timing: Timing::Ticks,
+        ..ExecConfig::default()
+    };
+    // In ticks: the turn to its end, then the brake, is the two-task plan.
+    let both = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        &[turn.clone(), brake.clone()],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let batch = execute(&both, &bindings, &mut plant, &config).expect("valid");
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let first = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        std::slice::from_ref(&turn),
+    );
+    let mut executor = Executor::new(&bindings, first, config, &plant).expect("valid");
+    while executor.step(&mut plant) == Progress::Busy {}
+    assert!(executor.task_finished(0));
+    executor.push(&brake);
+    assert!(!executor.task_finished(1));
+    while executor.step(&mut plant) == Progress::Busy {}
+    assert!(executor.task_finished(1));
+    assert_eq!(executor.report(), &batch);
+
+    // In async, a task that arrives while another runs starts at once on its free limb.
+    let config = ExecConfig::default();
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let first = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        std::slice::from_ref(&turn),
+    );
+    let mut executor = Executor::new(&bindings, first, config, &plant).expect("valid");
+    while plant.time_s() < 0.5 {
+        assert_eq!(executor.step(&mut plant), Progress::Busy);
+    }
+    let arrival_s = plant.time_s();
+    executor.push(&brake);
+    while executor.step(&mut plant) == Progress::Busy {}
+    let report = executor.into_report();
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let rfb = report
+        .executed
+        .iter()
+        .find(|u| u.action == "brake.RFB")
+        .expect("ran");
+    assert_eq!((rfb.task, rfb.start_s), (1, arrival_s));
+    let release = report
+        .executed
+        .iter()
+        .find(|u| u.action == "wheel.RR")
+        .expect("ran");
+    assert!(rfb.start_s < release.end_s, "{rfb:?} {release:?}");
+}

@@ -1,5 +1,7 @@
 //! The executor: runs a [`Plan`] on a [`Plant`] one control period at a time, in either
-//! timing, and compares the plant with the discrete model as it goes.
+//! timing, and compares the plant with the discrete model as it goes. [`Executor`] is the
+//! value a co-simulation loop drives (tasks pushed as they arrive, one [`Executor::step`] per
+//! control period); [`execute`] runs a whole plan in one call.
 //!
 //! - [`Timing::Ticks`], the paper's synchronous interpreter: a tick's units start together
 //!   once every unit of the tick before has finished; a tick lasts as long as its longest
@@ -17,7 +19,7 @@
 
 use super::fault::{Fault, FaultKind, Mismatch};
 use super::module::{Module, Status};
-use super::plan::Plan;
+use super::plan::{Plan, PlannedTask};
 use super::turn::Turn;
 use crate::action::{Action, Control, Grip, Limb};
 use crate::binding::BindingSet;
@@ -134,6 +136,8 @@ impl Default for ExecConfig {
 pub struct ExecutedUnit {
     /// Its index in the plan's units.
     pub unit: usize,
+    /// Its task's index in the plan.
+    pub task: usize,
     /// Its terminals' names, `+`-joined.
     pub action: String,
     /// When it started, s.
@@ -300,133 +304,219 @@ pub fn execute(
     plant: &mut dyn Plant,
     config: &ExecConfig,
 ) -> Result<ExecReport, ExecConfigError> {
-    config.check()?;
-    Ok(run(plan, bindings, plant, config))
+    let mut executor = Executor::new(bindings, plan.clone(), *config, plant)?;
+    while executor.step(plant) == Progress::Busy {}
+    Ok(executor.into_report())
 }
 
-fn run(
-    plan: &Plan,
-    bindings: &BindingSet,
-    plant: &mut dyn Plant,
-    config: &ExecConfig,
-) -> ExecReport {
-    let units = plan.units();
-    let n = units.len();
-    let waits_for: Vec<Vec<usize>> = (0..n)
-        .map(|later| {
-            (0..later)
-                .filter(|&earlier| match config.timing {
+/// What one [`Executor::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// It ran a control period and advanced the plant.
+    Busy,
+    /// Every unit has finished: nothing ran, the plant did not advance.
+    Idle,
+    /// A fault stopped it (in the report); nothing more will run.
+    Stopped,
+}
+
+/// The executor as a value: a plan that may grow as tasks arrive, run one control period at a
+/// time ([`Executor::step`]) — what a co-simulation loop drives. [`execute`] runs it to the
+/// end in one call.
+pub struct Executor<'b> {
+    bindings: &'b BindingSet,
+    config: ExecConfig,
+    plan: Plan,
+    states: Vec<State>,
+    waits_for: Vec<Vec<usize>>,
+    stepped_at: Vec<Option<u64>>,
+    period: u64,
+    n_done: usize,
+    /// Where a hand may regrab the rim: every grab of the wheel at a placed point.
+    wheel_grips: Vec<(Limb, Grip)>,
+    report: ExecReport,
+    stopped: bool,
+}
+
+impl<'b> Executor<'b> {
+    /// An executor for `plan`, starting at the plant's time; refuses a configuration out of
+    /// range.
+    pub fn new(
+        bindings: &'b BindingSet,
+        plan: Plan,
+        config: ExecConfig,
+        plant: &dyn Plant,
+    ) -> Result<Executor<'b>, ExecConfigError> {
+        config.check()?;
+        let wheel_grips = bindings
+            .iter()
+            .filter(|b| b.control == Control::Wheel)
+            .filter_map(|b| match (b.limb(), b.action()) {
+                (Some(limb), Some(Action::Grab(grip))) if grip.rim_angle_deg.is_some() => {
+                    Some((limb, grip.clone()))
+                }
+                _ => None,
+            })
+            .collect();
+        let mut executor = Executor {
+            bindings,
+            config,
+            plan,
+            states: Vec::new(),
+            waits_for: Vec::new(),
+            stepped_at: Vec::new(),
+            period: 0,
+            n_done: 0,
+            wheel_grips,
+            report: ExecReport {
+                executed: Vec::new(),
+                faults: Vec::new(),
+                start_s: plant.time_s(),
+                end_s: plant.time_s(),
+                n_comparisons: 0,
+                n_regrabs: 0,
+                turns: TurnFigures::default(),
+            },
+            stopped: false,
+        };
+        executor.extend_to_plan();
+        Ok(executor)
+    }
+
+    /// Adds the units of the plan not yet known to the executor.
+    fn extend_to_plan(&mut self) {
+        let units = self.plan.units();
+        for later in self.states.len()..units.len() {
+            let waits = (0..later)
+                .filter(|&earlier| match self.config.timing {
                     Timing::Ticks => units[earlier].tick < units[later].tick,
-                    Timing::Async => plan.must_follow(later, earlier),
+                    Timing::Async => self.plan.must_follow(later, earlier),
                 })
-                .collect()
-        })
-        .collect();
-    let mut states: Vec<State> = (0..n).map(|_| State::Pending).collect();
-    // Where a hand may regrab the rim: every grab of the wheel at a placed point.
-    let wheel_grips: Vec<(Limb, Grip)> = bindings
-        .iter()
-        .filter(|b| b.control == Control::Wheel)
-        .filter_map(|b| match (b.limb(), b.action()) {
-            (Some(limb), Some(Action::Grab(grip))) if grip.rim_angle_deg.is_some() => {
-                Some((limb, grip.clone()))
-            }
-            _ => None,
-        })
-        .collect();
-    let mut report = ExecReport {
-        executed: Vec::new(),
-        faults: Vec::new(),
-        start_s: plant.time_s(),
-        end_s: plant.time_s(),
-        n_comparisons: 0,
-        n_regrabs: 0,
-        turns: TurnFigures::default(),
-    };
-    let dt = config.control_period_s;
-    let mut n_done = 0;
-    let mut stepped_at: Vec<Option<u64>> = vec![None; n];
-    let mut period: u64 = 0;
-    let fail = |report: &mut ExecReport, time_s: f64, action: String, kind: FaultKind| {
-        report.faults.push(Fault {
+                .collect();
+            self.waits_for.push(waits);
+            self.states.push(State::Pending);
+            self.stepped_at.push(None);
+        }
+    }
+
+    /// Schedules one more task after the plan's others (a planner command that arrived); its
+    /// units wait for what they must follow, finished or not.
+    pub fn push(&mut self, task: &PlannedTask) {
+        self.plan.push(self.bindings, task);
+        self.extend_to_plan();
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// What ran so far.
+    pub fn report(&self) -> &ExecReport {
+        &self.report
+    }
+
+    /// What ran.
+    pub fn into_report(self) -> ExecReport {
+        self.report
+    }
+
+    /// Whether every unit of a task has finished.
+    pub fn task_finished(&self, task: usize) -> bool {
+        (0..self.states.len())
+            .filter(|&u| self.plan.task_of(u) == task)
+            .all(|u| matches!(self.states[u], State::Done))
+    }
+
+    fn fail(&mut self, time_s: f64, action: String, kind: FaultKind) -> Progress {
+        self.report.faults.push(Fault {
             time_s,
             action,
             kind,
         });
-        report.end_s = time_s;
-    };
-    while n_done < n {
+        self.report.end_s = time_s;
+        self.stopped = true;
+        Progress::Stopped
+    }
+
+    /// Starts what is ready and steps what runs at the plant's time, then — unless every unit
+    /// has finished or a fault stopped it — advances the plant by one control period.
+    pub fn step(&mut self, plant: &mut dyn Plant) -> Progress {
+        if self.stopped {
+            return Progress::Stopped;
+        }
         let now = plant.time_s();
-        // Start what is ready and step what runs, until nothing more finishes at this instant
-        // (an event, or an action already where it should be, takes no time).
+        let n = self.states.len();
+        let dt = self.config.control_period_s;
+        // Until nothing more finishes at this instant (an event, or an action already where
+        // it should be, takes no time).
         loop {
             let mut finished_any = false;
             for u in 0..n {
-                if matches!(states[u], State::Pending)
-                    && waits_for[u]
+                if matches!(self.states[u], State::Pending)
+                    && self.waits_for[u]
                         .iter()
-                        .all(|&w| matches!(states[w], State::Done))
+                        .all(|&w| matches!(self.states[w], State::Done))
                 {
-                    let bound: Vec<_> = units[u]
+                    let bound: Vec<_> = self.plan.units()[u]
                         .terminals
                         .iter()
-                        .map(|&t| bindings.get(t))
+                        .map(|&t| self.bindings.get(t))
                         .collect();
-                    match Module::start(&bound, plant, &wheel_grips) {
+                    match Module::start(&bound, plant, &self.wheel_grips) {
                         Ok(module) => {
-                            states[u] = State::Running {
+                            self.states[u] = State::Running {
                                 module: Box::new(module),
                                 start_s: now,
                             }
                         }
                         Err(kind) => {
-                            fail(&mut report, now, unit_name(plan, bindings, u), kind);
-                            return report;
+                            let action = unit_name(&self.plan, self.bindings, u);
+                            return self.fail(now, action, kind);
                         }
                     }
                 }
             }
             for u in 0..n {
-                if stepped_at[u] == Some(period) {
+                if self.stepped_at[u] == Some(self.period) {
                     continue;
                 }
-                let State::Running { module, start_s } = &mut states[u] else {
+                let State::Running { module, start_s } = &mut self.states[u] else {
                     continue;
                 };
-                stepped_at[u] = Some(period);
+                self.stepped_at[u] = Some(self.period);
                 let start_s = *start_s;
                 match module.step(plant, now - start_s, dt) {
                     Status::Running => {}
                     Status::Failed(kind) => {
-                        fail(&mut report, now, unit_name(plan, bindings, u), kind);
-                        return report;
+                        let action = unit_name(&self.plan, self.bindings, u);
+                        return self.fail(now, action, kind);
                     }
                     Status::Done => {
                         if let Some(turn) = module.turn() {
-                            report.turns.add(turn);
+                            self.report.turns.add(turn);
                         }
-                        report.executed.push(ExecutedUnit {
+                        self.report.executed.push(ExecutedUnit {
                             unit: u,
-                            action: unit_name(plan, bindings, u),
+                            task: self.plan.task_of(u),
+                            action: unit_name(&self.plan, self.bindings, u),
                             start_s,
                             end_s: now,
                             planned_s: module.planned_s(),
                             n_regrabs: module.turn().map_or(0, |t| t.n_regrabs()),
                         });
-                        states[u] = State::Done;
-                        n_done += 1;
+                        self.states[u] = State::Done;
+                        self.n_done += 1;
                         finished_any = true;
-                        if let Some(mismatch) = check(plan, &states, u, plant, config) {
-                            report.n_comparisons += 1;
-                            fail(
-                                &mut report,
-                                now,
-                                unit_name(plan, bindings, u),
-                                FaultKind::Disagreement(mismatch),
-                            );
-                            return report;
+                        if compares(&self.plan, &self.states, u, &self.config) {
+                            self.report.n_comparisons += 1;
+                            if let Some(mismatch) =
+                                check(&self.plan, &self.states, u, plant, &self.config)
+                            {
+                                let action = unit_name(&self.plan, self.bindings, u);
+                                return self.fail(now, action, FaultKind::Disagreement(mismatch));
+                            }
                         }
-                        report.n_comparisons += usize::from(compares(plan, &states, u, config));
                     }
                 }
             }
@@ -434,38 +524,28 @@ fn run(
                 break;
             }
         }
-        report.end_s = now;
-        if n_done == n {
-            break;
+        self.report.end_s = now;
+        if self.n_done == n {
+            return Progress::Idle;
         }
-        if now - report.start_s > config.max_duration_s {
+        if now - self.report.start_s > self.config.max_duration_s {
             let action = (0..n)
-                .find(|&u| matches!(states[u], State::Running { .. }))
-                .map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
-            fail(
-                &mut report,
-                now,
-                action,
-                FaultKind::TooLong {
-                    limit_s: config.max_duration_s,
-                },
-            );
-            return report;
+                .find(|&u| matches!(self.states[u], State::Running { .. }))
+                .map_or_else(
+                    || "-".to_string(),
+                    |u| unit_name(&self.plan, self.bindings, u),
+                );
+            let limit_s = self.config.max_duration_s;
+            return self.fail(now, action, FaultKind::TooLong { limit_s });
         }
         let events = plant.advance(dt);
+        self.period += 1;
         if plant.time_s().partial_cmp(&now) != Some(std::cmp::Ordering::Greater) {
-            fail(
-                &mut report,
-                now,
-                "-".into(),
-                FaultKind::Instability {
-                    what: format!(
-                        "its time went from {now} s to {} s in a step of {dt} s",
-                        plant.time_s()
-                    ),
-                },
+            let what = format!(
+                "its time went from {now} s to {} s in a step of {dt} s",
+                plant.time_s()
             );
-            return report;
+            return self.fail(now, "-".into(), FaultKind::Instability { what });
         }
         for event in events {
             let time_s = plant.time_s();
@@ -476,47 +556,37 @@ fn run(
                     control,
                     distance_m,
                 } => {
-                    let running = running_unit_of(plan, &states, limb);
+                    let running = running_unit_of(&self.plan, &self.states, limb);
                     // A turn corrects a slip itself (the grammar never hears of it).
                     if let Some(u) = running {
-                        if let State::Running { module, start_s } = &mut states[u] {
+                        if let State::Running { module, start_s } = &mut self.states[u] {
                             let elapsed_s = time_s - *start_s;
                             if let Some(turn) = module.turn_mut() {
                                 if turn.regrab(plant, limb, elapsed_s) {
-                                    report.n_regrabs += 1;
+                                    self.report.n_regrabs += 1;
                                     continue;
                                 }
                             }
                         }
                     }
-                    let action =
-                        running.map_or_else(|| "-".to_string(), |u| unit_name(plan, bindings, u));
-                    fail(
-                        &mut report,
-                        time_s,
-                        action,
-                        FaultKind::Slip {
-                            limb,
-                            control,
-                            distance_m,
-                        },
+                    let action = running.map_or_else(
+                        || "-".to_string(),
+                        |u| unit_name(&self.plan, self.bindings, u),
                     );
-                    return report;
+                    let kind = FaultKind::Slip {
+                        limb,
+                        control,
+                        distance_m,
+                    };
+                    return self.fail(time_s, action, kind);
                 }
                 PlantEvent::Instability { what } => {
-                    fail(
-                        &mut report,
-                        time_s,
-                        "-".into(),
-                        FaultKind::Instability { what },
-                    );
-                    return report;
+                    return self.fail(time_s, "-".into(), FaultKind::Instability { what });
                 }
             }
         }
-        period += 1;
+        Progress::Busy
     }
-    report
 }
 
 fn running_unit_of(plan: &Plan, states: &[State], limb: Limb) -> Option<usize> {

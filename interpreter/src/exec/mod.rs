@@ -8,8 +8,8 @@
 //!   [`handbrake`] (button and ratchet), [`hold`], [`event`]; [`module`] dispatches them;
 //! - [`plan`]: the discrete schedule of a stream of tasks cut into units, with the model's
 //!   expectation after every tick and the partial order the async timing keeps;
-//! - [`executor`](mod@executor): runs a plan in tick or async timing and compares the plant
-//!   with the model;
+//! - [`executor`](mod@executor): runs a plan in tick or async timing, a control period at a
+//!   time, tasks added as they arrive, and compares the plant with the model;
 //! - [`fault`]: what can go wrong, typed.
 //!
 //! A motion's duration: the binding's `duration_s` is the nominal value the discrete schedule
@@ -35,7 +35,8 @@ pub mod trajectory;
 pub mod turn;
 
 pub use executor::{
-    execute, ExecConfig, ExecConfigError, ExecReport, ExecutedUnit, Timing, TurnFigures,
+    execute, ExecConfig, ExecConfigError, ExecReport, ExecutedUnit, Executor, Progress, Timing,
+    TurnFigures,
 };
 pub use fault::{Fault, FaultKind, Mismatch};
 pub use module::{Module, Status};

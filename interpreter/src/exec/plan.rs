@@ -131,91 +131,119 @@ pub struct Unit {
     pub barrier: bool,
 }
 
-/// The discrete schedule of a stream of tasks, ready to execute.
+/// The discrete schedule of a stream of tasks, ready to execute; tasks may be added as they
+/// arrive ([`Plan::push`]).
 #[derive(Clone, Debug)]
 pub struct Plan {
     ticks: Vec<PlannedTick>,
     units: Vec<Unit>,
     violations: Vec<Violation>,
+    /// The model after the last task.
+    model: CockpitModel,
+    n_tasks: usize,
 }
 
 impl Plan {
     /// Schedules every task's terminals and runs them through `model` (as the referee does),
     /// keeping the model's state after every tick.
     pub fn new(bindings: &BindingSet, model: CockpitModel, tasks: &[PlannedTask]) -> Plan {
-        let mut model = model;
-        let mut ticks = Vec::new();
-        let mut units = Vec::new();
-        let mut violations = Vec::new();
-        for (task_index, task) in tasks.iter().enumerate() {
-            let intent = task
-                .command
-                .as_deref()
-                .map(|c| bindings.task(c))
-                .unwrap_or_default();
-            model.begin_task(&intent);
-            let terminals: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
-            // The schedule keeps the emission order, tick after tick, and a terminal appears
-            // at most once in a tick: each tick's terminals are the next stretch of `emitted`.
-            let mut position = 0;
-            for tick in schedule(&terminals, bindings) {
-                let bound: Vec<_> = tick.terminals.iter().map(|&t| bindings.get(t)).collect();
-                violations.extend(model.apply_tick(&bound));
-                let tick_index = ticks.len();
-                let origins = task
-                    .emitted
-                    .get(position..position + tick.terminals.len())
-                    .unwrap_or(&[]);
-                position += tick.terminals.len();
-                let shared = |t: SystemTerminal| {
-                    origins
-                        .iter()
-                        .any(|e| e.terminal == t && e.origin == Origin::Shared)
-                };
-                let mut grouped: Vec<SystemTerminal> = Vec::new();
-                for &terminal in &tick.terminals {
-                    if grouped.contains(&terminal) {
-                        continue;
-                    }
-                    let members: Vec<SystemTerminal> = tick
-                        .groups
-                        .iter()
-                        .find(|g| g.terminals.contains(&terminal))
-                        .map_or_else(|| vec![terminal], |g| g.terminals.clone());
-                    grouped.extend(&members);
-                    let binding = bindings.get(terminal);
-                    units.push(Unit {
-                        tick: tick_index,
-                        control: binding.control,
-                        limbs: members
-                            .iter()
-                            .filter_map(|&t| bindings.get(t).limb())
-                            .collect(),
-                        barrier: binding.limb().is_none() || members.iter().any(|&t| shared(t)),
-                        terminals: members,
-                    });
+        let mut plan = Plan::starting_from(model);
+        for task in tasks {
+            plan.push(bindings, task);
+        }
+        plan
+    }
+
+    /// A plan with no task yet, from the model's state.
+    pub fn starting_from(model: CockpitModel) -> Plan {
+        Plan {
+            ticks: Vec::new(),
+            units: Vec::new(),
+            violations: Vec::new(),
+            model,
+            n_tasks: 0,
+        }
+    }
+
+    /// Number of tasks.
+    pub fn n_tasks(&self) -> usize {
+        self.n_tasks
+    }
+
+    /// Schedules one more task after the others; returns the indices of its units.
+    pub fn push(&mut self, bindings: &BindingSet, task: &PlannedTask) -> std::ops::Range<usize> {
+        let first_unit = self.units.len();
+        let task_index = self.n_tasks;
+        self.n_tasks += 1;
+        let model = &mut self.model;
+        let intent = task
+            .command
+            .as_deref()
+            .map(|c| bindings.task(c))
+            .unwrap_or_default();
+        model.begin_task(&intent);
+        let terminals: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
+        // The schedule keeps the emission order, tick after tick, and a terminal appears at
+        // most once in a tick: each tick's terminals are the next stretch of `emitted`.
+        let mut position = 0;
+        for tick in schedule(&terminals, bindings) {
+            let bound: Vec<_> = tick.terminals.iter().map(|&t| bindings.get(t)).collect();
+            self.violations.extend(model.apply_tick(&bound));
+            let tick_index = self.ticks.len();
+            let origins = task
+                .emitted
+                .get(position..position + tick.terminals.len())
+                .unwrap_or(&[]);
+            position += tick.terminals.len();
+            let shared = |t: SystemTerminal| {
+                origins
+                    .iter()
+                    .any(|e| e.terminal == t && e.origin == Origin::Shared)
+            };
+            let mut grouped: Vec<SystemTerminal> = Vec::new();
+            for &terminal in &tick.terminals {
+                if grouped.contains(&terminal) {
+                    continue;
                 }
-                ticks.push(PlannedTick {
-                    task: task_index,
-                    tick,
-                    model_after: model.clone(),
+                let members: Vec<SystemTerminal> = tick
+                    .groups
+                    .iter()
+                    .find(|g| g.terminals.contains(&terminal))
+                    .map_or_else(|| vec![terminal], |g| g.terminals.clone());
+                grouped.extend(&members);
+                let binding = bindings.get(terminal);
+                self.units.push(Unit {
+                    tick: tick_index,
+                    control: binding.control,
+                    limbs: members
+                        .iter()
+                        .filter_map(|&t| bindings.get(t).limb())
+                        .collect(),
+                    barrier: binding.limb().is_none() || members.iter().any(|&t| shared(t)),
+                    terminals: members,
                 });
             }
-            let last = terminals.last().map_or_else(
-                || {
-                    task.command
-                        .clone()
-                        .unwrap_or_else(|| "end of input".into())
-                },
-                |&t| bindings.get(t).terminal.clone(),
-            );
-            violations.extend(model.end_task(&last));
+            self.ticks.push(PlannedTick {
+                task: task_index,
+                tick,
+                model_after: model.clone(),
+            });
         }
-        Plan {
-            ticks,
-            units,
-            violations,
-        }
+        let last = terminals.last().map_or_else(
+            || {
+                task.command
+                    .clone()
+                    .unwrap_or_else(|| "end of input".into())
+            },
+            |&t| bindings.get(t).terminal.clone(),
+        );
+        self.violations.extend(model.end_task(&last));
+        first_unit..self.units.len()
+    }
+
+    /// The task a unit belongs to.
+    pub fn task_of(&self, unit: usize) -> usize {
+        self.ticks[self.units[unit].tick].task
     }
 
     /// The ticks.
