@@ -273,3 +273,200 @@ impl Plan {
                 || a.limbs.iter().any(|l| b.limbs.contains(l)))
     }
 }
+
+#[cfg(test)]
+mod test {
+    //! The partial order as a data table: a sequence in, which unit must wait for which.
+
+    use super::*;
+    use crate::action::{Act, Action, Binding, Grip, PedalMove};
+
+    fn bindings() -> BindingSet {
+        let grab = || {
+            Action::Grab(Grip {
+                point: "p".into(),
+                rim_angle_deg: None,
+            })
+        };
+        // (terminal, limb, control, action)
+        let rows: Vec<(&str, Option<Limb>, Control, Option<Action>)> = vec![
+            ("w.PL1", Some(Limb::LeftHand), Control::Wheel, Some(grab())),
+            ("w.PR1", Some(Limb::RightHand), Control::Wheel, Some(grab())),
+            (
+                "w.LWL",
+                Some(Limb::LeftHand),
+                Control::Wheel,
+                Some(Action::Turn { arc_deg: 15.0 }),
+            ),
+            (
+                "w.RWL",
+                Some(Limb::RightHand),
+                Control::Wheel,
+                Some(Action::Turn { arc_deg: 15.0 }),
+            ),
+            ("w.BRK", None, Control::Wheel, None),
+            ("b.RFB", Some(Limb::RightFoot), Control::Brake, Some(grab())),
+            (
+                "b.BP",
+                Some(Limb::RightFoot),
+                Control::Brake,
+                Some(Action::Press(PedalMove::By(0.3))),
+            ),
+            ("c.LFC", Some(Limb::LeftFoot), Control::Clutch, Some(grab())),
+            (
+                "l.PLV",
+                Some(Limb::RightHand),
+                Control::GearLever,
+                Some(grab()),
+            ),
+        ];
+        BindingSet::from_table(vec![rows
+            .into_iter()
+            .map(|(name, limb, control, action)| Binding {
+                terminal: name.to_string(),
+                control,
+                act: match (limb, action) {
+                    (Some(limb), Some(action)) => Act::By { limb, action },
+                    _ => Act::Event,
+                },
+                duration_s: 0.5,
+            })
+            .collect()])
+    }
+
+    /// A task from names; a `*` after a name marks it dispatched by a shared command.
+    fn task(bindings: &BindingSet, names: &str) -> PlannedTask {
+        PlannedTask {
+            command: None,
+            emitted: names
+                .split_whitespace()
+                .map(|name| Emitted {
+                    terminal: bindings
+                        .find(name.trim_end_matches('*'))
+                        .expect("a bound name"),
+                    origin: if name.ends_with('*') {
+                        Origin::Shared
+                    } else {
+                        Origin::Component
+                    },
+                })
+                .collect(),
+        }
+    }
+
+    fn unit(plan: &Plan, bindings: &BindingSet, name: &str) -> usize {
+        plan.units()
+            .iter()
+            .position(|u| {
+                let names: Vec<&str> = u
+                    .terminals
+                    .iter()
+                    .map(|&t| bindings.get(t).terminal.as_str())
+                    .collect();
+                names.join("+") == name
+            })
+            .unwrap_or_else(|| panic!("no unit {name}"))
+    }
+
+    #[test]
+    fn the_partial_order_as_a_table() {
+        // (sequence, later unit, earlier unit, must it wait, why)
+        let table: &[(&str, &str, &str, bool, &str)] = &[
+            ("b.RFB b.BP w.PL1", "b.BP", "b.RFB", true, "the same limb"),
+            (
+                "b.RFB b.BP w.PL1",
+                "w.PL1",
+                "b.RFB",
+                false,
+                "another limb, another control",
+            ),
+            (
+                "b.RFB w.BRK w.PL1",
+                "w.BRK",
+                "b.RFB",
+                true,
+                "an event is a barrier",
+            ),
+            (
+                "b.RFB w.BRK w.PL1",
+                "w.PL1",
+                "w.BRK",
+                true,
+                "an event is a barrier",
+            ),
+            (
+                "b.RFB w.BRK w.PL1",
+                "w.PL1",
+                "b.RFB",
+                false,
+                "only through the barrier",
+            ),
+            (
+                "w.PL1 w.PR1 w.LWL w.RWL",
+                "w.LWL+w.RWL",
+                "w.PL1",
+                true,
+                "a group waits for each member's limb",
+            ),
+            (
+                "w.PL1 w.PR1 w.LWL w.RWL",
+                "w.LWL+w.RWL",
+                "w.PR1",
+                true,
+                "a group waits for each member's limb",
+            ),
+            (
+                "w.PL1 w.LWL w.PR1",
+                "w.PR1",
+                "w.PL1",
+                true,
+                "the same control",
+            ),
+            (
+                "w.PL1 w.LWL c.LFC",
+                "c.LFC",
+                "w.PL1",
+                false,
+                "another limb, another control",
+            ),
+            (
+                "b.RFB b.BP l.PLV*",
+                "l.PLV",
+                "b.RFB",
+                true,
+                "a shared command's terminal is a barrier",
+            ),
+            (
+                "b.RFB b.BP l.PLV",
+                "l.PLV",
+                "b.RFB",
+                false,
+                "the same terminal from a component's own command",
+            ),
+            (
+                "b.RFB l.PLV*",
+                "l.PLV",
+                "b.RFB",
+                false,
+                "the same tick: nothing to wait for",
+            ),
+        ];
+        let bindings = bindings();
+        for &(sequence, later, earlier, expected, why) in table {
+            let plan = Plan::new(
+                &bindings,
+                CockpitModel::default(),
+                &[task(&bindings, sequence)],
+            );
+            let (l, e) = (
+                unit(&plan, &bindings, later),
+                unit(&plan, &bindings, earlier),
+            );
+            assert_eq!(
+                plan.must_follow(l, e),
+                expected,
+                "{sequence}: {later} after {earlier}? ({why})"
+            );
+        }
+    }
+}
