@@ -107,7 +107,17 @@ fn a_two_hand_turn_keeps_the_hands_coupled_and_ends_where_the_model_says() {
             report.turns
         );
         assert_eq!(plant.grasp(Limb::LeftHand), Grasp::Free);
-        assert!(report.n_comparisons > 0);
+        // After every tick in ticks timing, after every action in async.
+        let n_compared = report.executed.iter().filter(|u| u.compared).count();
+        let expected = match timing {
+            Timing::Ticks => plan.ticks().len(),
+            Timing::Async => plan.units().len(),
+        };
+        assert_eq!(
+            (n_compared, report.n_comparisons),
+            (expected, expected),
+            "{timing:?}"
+        );
     }
 }
 

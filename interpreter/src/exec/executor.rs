@@ -148,6 +148,9 @@ pub struct ExecutedUnit {
     pub planned_s: f64,
     /// Regrabs it made to correct slips.
     pub n_regrabs: usize,
+    /// Whether the plant was compared with the model when it finished (and agreed: a
+    /// disagreement stops the run with a fault instead).
+    pub compared: bool,
 }
 
 /// What a turn measured.
@@ -504,11 +507,15 @@ impl<'b> Executor<'b> {
                             end_s: now,
                             planned_s: module.planned_s(),
                             n_regrabs: module.turn().map_or(0, |t| t.n_regrabs()),
+                            compared: false,
                         });
                         self.states[u] = State::Done;
                         self.n_done += 1;
                         finished_any = true;
                         if compares(&self.plan, &self.states, u, &self.config) {
+                            if let Some(executed) = self.report.executed.last_mut() {
+                                executed.compared = true;
+                            }
                             self.report.n_comparisons += 1;
                             if let Some(mismatch) =
                                 check(&self.plan, &self.states, u, plant, &self.config)
