@@ -829,3 +829,90 @@ fn tasks_pushed_as_they_arrive_run_as_the_same_plan_would() {
         .expect("ran");
     assert!(rfb.start_s < release.end_s, "{rfb:?} {release:?}");
 }
+
+/// A kinematic plant whose right foot loses the brake's pad once, at a travel of 0.2.
+struct SlipperyPad {
+    plant: KinematicPlant,
+    slipped: bool,
+}
+
+impl Plant for SlipperyPad {
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.plant.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = self.plant.advance(dt_s);
+        if !self.slipped && self.plant.controls().travel(Control::Brake) >= 0.2 {
+            self.slipped = true;
+            self.plant.release(Limb::RightFoot);
+            events.push(PlantEvent::Slip {
+                limb: Limb::RightFoot,
+                control: Control::Brake,
+                distance_m: 0.0,
+            });
+        }
+        events
+    }
+}
+
+#[test]
+fn a_foot_that_loses_its_pad_mid_press_comes_back_and_presses_on() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["brake.RFB", "brake.BP", "brake.BP"]);
+    let mut plant = SlipperyPad {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        slipped: false,
+    };
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert!(plant.slipped);
+    assert_eq!(report.n_regrabs, 1);
+    let press = report
+        .executed
+        .iter()
+        .find(|u| u.n_regrabs == 1)
+        .expect("a press regained its pad");
+    assert!(press.action == "brake.BP", "{press:?}");
+    let chauffeur_interpreter::Action::Press(chauffeur_interpreter::PedalMove::By(step)) =
+        action(&bindings, "brake.BP")
+    else {
+        panic!("brake.BP is not a press by a step")
+    };
+    let travel = plant.controls().travel(Control::Brake);
+    assert!((travel - 2.0 * step).abs() <= 0.03, "{travel}");
+}

@@ -146,7 +146,7 @@ pub struct ExecutedUnit {
     pub end_s: f64,
     /// Its planned duration, s.
     pub planned_s: f64,
-    /// Regrabs it made to correct slips.
+    /// Regrabs it made to correct slips (a turn's hands, a press's foot).
     pub n_regrabs: usize,
     /// Whether the plant was compared with the model when it finished (and agreed: a
     /// disagreement stops the run with a fault instead).
@@ -201,7 +201,7 @@ pub struct ExecReport {
     pub end_s: f64,
     /// Model-against-plant comparisons made.
     pub n_comparisons: usize,
-    /// Regrabs made to correct slips.
+    /// Regrabs made to correct slips (a hand on the rim, a foot on its pad).
     pub n_regrabs: usize,
     /// The turns' figures.
     pub turns: TurnFigures,
@@ -335,8 +335,8 @@ pub struct Executor<'b> {
     stepped_at: Vec<Option<u64>>,
     period: u64,
     n_done: usize,
-    /// Where a hand may regrab the rim: every grab of the wheel at a placed point.
-    wheel_grips: Vec<(Limb, Grip)>,
+    /// Every bound grab: where a hand may regrab the rim, a foot regain its pad.
+    grips: Vec<(Limb, Control, Grip)>,
     report: ExecReport,
     stopped: bool,
 }
@@ -351,13 +351,10 @@ impl<'b> Executor<'b> {
         plant: &dyn Plant,
     ) -> Result<Executor<'b>, ExecConfigError> {
         config.check()?;
-        let wheel_grips = bindings
+        let grips = bindings
             .iter()
-            .filter(|b| b.control == Control::Wheel)
             .filter_map(|b| match (b.limb(), b.action()) {
-                (Some(limb), Some(Action::Grab(grip))) if grip.rim_angle_deg.is_some() => {
-                    Some((limb, grip.clone()))
-                }
+                (Some(limb), Some(Action::Grab(grip))) => Some((limb, b.control, grip.clone())),
                 _ => None,
             })
             .collect();
@@ -370,7 +367,7 @@ impl<'b> Executor<'b> {
             stepped_at: Vec::new(),
             period: 0,
             n_done: 0,
-            wheel_grips,
+            grips,
             report: ExecReport {
                 executed: Vec::new(),
                 faults: Vec::new(),
@@ -466,7 +463,7 @@ impl<'b> Executor<'b> {
                         .iter()
                         .map(|&t| self.bindings.get(t))
                         .collect();
-                    match Module::start(&bound, plant, &self.wheel_grips) {
+                    match Module::start(&bound, plant, &self.grips) {
                         Ok(module) => {
                             self.states[u] = State::Running {
                                 module: Box::new(module),
@@ -506,7 +503,7 @@ impl<'b> Executor<'b> {
                             start_s,
                             end_s: now,
                             planned_s: module.planned_s(),
-                            n_regrabs: module.turn().map_or(0, |t| t.n_regrabs()),
+                            n_regrabs: module.n_corrections(),
                             compared: false,
                         });
                         self.states[u] = State::Done;
@@ -564,15 +561,13 @@ impl<'b> Executor<'b> {
                     distance_m,
                 } => {
                     let running = running_unit_of(&self.plan, &self.states, limb);
-                    // A turn corrects a slip itself (the grammar never hears of it).
+                    // A turn or a press corrects a slip itself (the grammar never hears of it).
                     if let Some(u) = running {
                         if let State::Running { module, start_s } = &mut self.states[u] {
                             let elapsed_s = time_s - *start_s;
-                            if let Some(turn) = module.turn_mut() {
-                                if turn.regrab(plant, limb, elapsed_s) {
-                                    self.report.n_regrabs += 1;
-                                    continue;
-                                }
+                            if module.correct_slip(plant, limb, elapsed_s) {
+                                self.report.n_regrabs += 1;
+                                continue;
                             }
                         }
                     }

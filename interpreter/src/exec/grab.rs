@@ -89,10 +89,14 @@ impl Grab {
             return Status::Done;
         }
         if elapsed_s > self.planned_s + TIMEOUT_MARGIN_S {
+            // How far from where the point is now (it may have moved since the plan).
+            let site = plant
+                .grab_site(self.control, &self.grip)
+                .map_or(self.site, |s| s.position);
             return Status::Failed(FaultKind::CaptureTimeout {
                 limb: self.limb,
                 point: self.grip.point.clone(),
-                distance_m: plant.limb(self.limb).position.distance(self.site),
+                distance_m: plant.limb(self.limb).position.distance(site),
             });
         }
         let next = elapsed_s + dt_s;
@@ -113,10 +117,17 @@ impl Grab {
         } else {
             self.insert.at(next - self.approach_s)
         };
+        // A point that moved since the plan (a pad springing back) is followed: its offset is
+        // blended in smoothly over the whole grab (nothing for a point that stays put).
+        let moved = plant
+            .grab_site(self.control, &self.grip)
+            .map_or(Vec3::ZERO, |site| site.position - self.site);
+        let tau = (next / self.planned_s).clamp(0.0, 1.0);
+        let blend = tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
         plant.command(
             self.limb,
             LimbCommand::Point {
-                position: target.position,
+                position: target.position + moved * blend,
                 velocity: target.velocity,
             },
         );

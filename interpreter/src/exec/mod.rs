@@ -16,8 +16,9 @@
 //! (and the model's time-based rules) uses; the limits give the shortest the limb can do it
 //! in. The executed duration is the longer of the two (docs/bindings-file.md says why).
 //!
-//! Corrections the grammar never sees: a turn whose hand slips regrabs and resumes (see
-//! [`turn`]); a slip anywhere else is a fault. Not here: anything of physics.
+//! Corrections the grammar never sees: a turn whose hand slips regrabs and resumes ([`turn`]),
+//! a press whose foot loses the pad comes back onto it and presses on ([`press`]); a slip
+//! anywhere else is a fault. Not here: anything of physics.
 
 pub mod event;
 pub mod executor;

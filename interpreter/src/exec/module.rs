@@ -65,11 +65,12 @@ pub enum Module {
 impl Module {
     /// Starts the action of `bindings` (one binding, or every member of a synchronized group,
     /// all on one control) from the plant's sensed state.
-    /// `wheel_grips` are every hand's grab points on the rim, where a turn may regrab.
+    /// `grips` are every bound grab (limb, control, point): where a turn may regrab the rim
+    /// and a press regain its pad.
     pub fn start(
         bindings: &[&Binding],
         plant: &mut dyn Plant,
-        wheel_grips: &[(Limb, Grip)],
+        grips: &[(Limb, Control, Grip)],
     ) -> Result<Module, FaultKind> {
         let Some(first) = bindings.first() else {
             return Ok(Module::Event(Event));
@@ -88,16 +89,25 @@ impl Module {
             }
             Action::Turn { arc_deg } => {
                 let hands: Vec<Limb> = bindings.iter().filter_map(|b| b.limb()).collect();
+                let wheel_grips: Vec<(Limb, Grip)> = grips
+                    .iter()
+                    .filter(|(_, c, _)| *c == Control::Wheel)
+                    .map(|(l, _, g)| (*l, g.clone()))
+                    .collect();
                 Module::Turn(Turn::start(
                     plant,
                     &hands,
                     arc_deg.to_radians(),
                     nominal_s,
-                    wheel_grips,
+                    &wheel_grips,
                 )?)
             }
             Action::Press(motion) => {
-                Module::Press(Press::start(plant, limb, control, *motion, nominal_s)?)
+                let pad = grips
+                    .iter()
+                    .find(|(l, c, _)| *l == limb && *c == control)
+                    .map(|(_, _, g)| g);
+                Module::Press(Press::start(plant, limb, control, *motion, nominal_s, pad)?)
             }
             Action::Lever(motion) => {
                 Module::Lever(LeverShift::start(plant, limb, *motion, nominal_s)?)
@@ -149,11 +159,22 @@ impl Module {
         }
     }
 
-    /// The turn, to correct it, for a turn.
-    pub fn turn_mut(&mut self) -> Option<&mut Turn> {
+    /// A limb of the action lost its grasp `elapsed_s` into it: a turn regrabs, a press
+    /// regains its pad; whether the action took the correction on (otherwise it is a fault).
+    pub fn correct_slip(&mut self, plant: &mut dyn Plant, limb: Limb, elapsed_s: f64) -> bool {
         match self {
-            Module::Turn(m) => Some(m),
-            _ => None,
+            Module::Turn(m) => m.regrab(plant, limb, elapsed_s),
+            Module::Press(m) => m.regain(plant, limb, elapsed_s),
+            _ => false,
+        }
+    }
+
+    /// Corrections made (a turn's regrabs, a press's regains).
+    pub fn n_corrections(&self) -> usize {
+        match self {
+            Module::Turn(m) => m.n_regrabs(),
+            Module::Press(m) => m.n_regains(),
+            _ => 0,
         }
     }
 }

@@ -468,6 +468,9 @@ impl Plant for KinematicPlant {
         body.grasp = Grasp::Free;
         body.pending = None;
         body.strain_m = 0.0;
+        // What a released control does (a pedal springs back, the stalk drops into its
+        // detent, the handbrake onto its pawl) it does at once.
+        self.follow();
     }
 
     fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
