@@ -1,0 +1,642 @@
+//! The executor: runs a [`Plan`] on a [`Plant`] one control period at a time, in either
+//! timing, and compares the plant with the discrete model as it goes. [`Executor`] is the
+//! value a co-simulation loop drives (tasks pushed as they arrive, one [`Executor::step`] per
+//! control period); [`execute`] runs a whole plan in one call.
+//!
+//! - [`Timing::Ticks`], the paper's synchronous interpreter: a tick's units start together
+//!   once every unit of the tick before has finished; a tick lasts as long as its longest
+//!   action.
+//! - [`Timing::Async`]: each unit starts as soon as every unit it must follow
+//!   ([`Plan::must_follow`]) has finished, so each limb works through its own queue; a
+//!   synchronized group is one unit (it starts and ends together); barriers wait for
+//!   everything before them and hold back everything after.
+//!
+//! Model against plant: in tick timing after every tick, everything (what each limb holds,
+//! the wheel within `wheel_tolerance_deg`, pedal travels within `travel_tolerance`, the gear,
+//! the stalk, the handbrake); in async timing after every unit, what its limbs hold and — once
+//! every unit of its tick on that control has finished — its control. A disagreement is a
+//! [`FaultKind::Disagreement`]. The first fault stops the run.
+
+use super::fault::{Fault, FaultKind, Mismatch};
+use super::module::{Module, Status};
+use super::plan::{Plan, PlannedTask};
+use super::turn::Turn;
+use crate::action::{Action, Control, Grip, Limb};
+use crate::binding::BindingSet;
+use crate::model::{CockpitModel, Hold};
+use crate::plant::{Plant, PlantEvent};
+
+/// How the units of a plan are timed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Timing {
+    /// Tick after tick.
+    Ticks,
+    /// Each limb its own queue, within the schedule's partial order.
+    Async,
+}
+
+/// The executor's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExecConfig {
+    /// The timing.
+    pub timing: Timing,
+    /// The control period, s (100 Hz).
+    pub control_period_s: f64,
+    /// How far the wheel may be from the model's angle, degrees.
+    pub wheel_tolerance_deg: f64,
+    /// How far a pedal may be from the model's travel, fraction of full travel.
+    pub travel_tolerance: f64,
+    /// The longest a run may take, simulated s: beyond, it stops with a fault.
+    pub max_duration_s: f64,
+}
+
+/// A setting of [`ExecConfig`] outside its range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecConfigError {
+    /// The field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The range accepted, in words.
+    pub expected: &'static str,
+}
+
+impl std::fmt::Display for ExecConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` is {}, expected {}",
+            self.field, self.value, self.expected
+        )
+    }
+}
+
+impl std::error::Error for ExecConfigError {}
+
+impl ExecConfig {
+    /// Checks every setting is finite and in its range.
+    pub fn check(&self) -> Result<(), ExecConfigError> {
+        let fields: [(&'static str, f64, f64, f64, &'static str); 4] = [
+            (
+                "control_period_s",
+                self.control_period_s,
+                1e-4,
+                1.0,
+                "a period within 0.0001..1 s",
+            ),
+            (
+                "wheel_tolerance_deg",
+                self.wheel_tolerance_deg,
+                0.0,
+                360.0,
+                "an angle within 0..360°",
+            ),
+            (
+                "travel_tolerance",
+                self.travel_tolerance,
+                0.0,
+                1.0,
+                "a fraction of full travel within 0..1",
+            ),
+            (
+                "max_duration_s",
+                self.max_duration_s,
+                0.0,
+                86_400.0,
+                "a duration within 0..86400 s",
+            ),
+        ];
+        for (field, value, low, high, expected) in fields {
+            if !(value.is_finite() && (low..=high).contains(&value)) {
+                return Err(ExecConfigError {
+                    field,
+                    value,
+                    expected,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Default for ExecConfig {
+    fn default() -> ExecConfig {
+        ExecConfig {
+            timing: Timing::Async,
+            control_period_s: 0.01,
+            wheel_tolerance_deg: 2.0,
+            travel_tolerance: 0.05,
+            max_duration_s: 3600.0,
+        }
+    }
+}
+
+/// One unit as it ran.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecutedUnit {
+    /// Its index in the plan's units.
+    pub unit: usize,
+    /// Its task's index in the plan.
+    pub task: usize,
+    /// Its terminals' names, `+`-joined.
+    pub action: String,
+    /// When it started, s.
+    pub start_s: f64,
+    /// When it finished, s.
+    pub end_s: f64,
+    /// Its planned duration, s.
+    pub planned_s: f64,
+    /// Regrabs it made to correct slips (a turn's hands, a press's foot).
+    pub n_regrabs: usize,
+    /// Whether the plant was compared with the model when it finished (and agreed: a
+    /// disagreement stops the run with a fault instead).
+    pub compared: bool,
+}
+
+/// What a turn measured.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnFigures {
+    /// Turns run.
+    pub n_turns: usize,
+    /// Synchronized (two-hand) turns among them.
+    pub n_group_turns: usize,
+    /// The largest difference between two hands' arc progress in any group, degrees.
+    pub max_arc_progress_difference_deg: f64,
+    /// The largest difference between any turn's reference and the sensed wheel, degrees.
+    pub max_tracking_error_deg: f64,
+    /// The largest slip of a hand along the rim in any turn, degrees.
+    pub max_rim_slip_deg: f64,
+    /// The largest force a grip carried in any turn, N.
+    pub max_grip_force_n: f64,
+}
+
+impl TurnFigures {
+    /// Counts a finished turn in.
+    fn add(&mut self, turn: &Turn) {
+        self.n_turns += 1;
+        if turn.hands().len() > 1 {
+            self.n_group_turns += 1;
+        }
+        self.max_arc_progress_difference_deg = self
+            .max_arc_progress_difference_deg
+            .max(turn.max_progress_difference_deg());
+        self.max_tracking_error_deg = self
+            .max_tracking_error_deg
+            .max(turn.max_tracking_error_deg());
+        self.max_rim_slip_deg = self.max_rim_slip_deg.max(turn.max_rim_slip_deg());
+        self.max_grip_force_n = self.max_grip_force_n.max(turn.max_grip_force_n());
+    }
+}
+
+/// What a run did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecReport {
+    /// Every unit that finished, in the order they finished.
+    pub executed: Vec<ExecutedUnit>,
+    /// The faults (at most one: the first stops the run).
+    pub faults: Vec<Fault>,
+    /// When the run began and ended, s (plant time).
+    pub start_s: f64,
+    /// When the run ended, s.
+    pub end_s: f64,
+    /// Model-against-plant comparisons made.
+    pub n_comparisons: usize,
+    /// Regrabs made to correct slips (a hand on the rim, a foot on its pad).
+    pub n_regrabs: usize,
+    /// The turns' figures.
+    pub turns: TurnFigures,
+}
+
+impl ExecReport {
+    /// Simulated time the run took, s.
+    pub fn duration_s(&self) -> f64 {
+        self.end_s - self.start_s
+    }
+}
+
+enum State {
+    Pending,
+    Running { module: Box<Module>, start_s: f64 },
+    Done,
+}
+
+/// The terminals' names of a unit, `+`-joined.
+fn unit_name(plan: &Plan, bindings: &BindingSet, unit: usize) -> String {
+    let names: Vec<&str> = plan.units()[unit]
+        .terminals
+        .iter()
+        .map(|&t| bindings.get(t).terminal.as_str())
+        .collect();
+    names.join("+")
+}
+
+/// Compares what `limbs` hold and `controls`' positions with the model.
+fn compare(
+    plant: &dyn Plant,
+    model: &CockpitModel,
+    limbs: &[Limb],
+    controls: &[Control],
+    config: &ExecConfig,
+) -> Option<Mismatch> {
+    for &limb in limbs {
+        let expected = match model.hold(limb) {
+            Hold::Free => None,
+            Hold::On { control, .. } => Some(*control),
+        };
+        let measured = plant.grasp(limb).control();
+        if expected != measured {
+            return Some(Mismatch::Hold {
+                limb,
+                expected,
+                measured,
+            });
+        }
+    }
+    let reading = plant.controls();
+    for &control in controls {
+        let mismatch = match control {
+            Control::Wheel => {
+                let (expected_deg, measured_deg) = (
+                    model.wheel_angle_deg(),
+                    reading.wheel_angle_rad.to_degrees(),
+                );
+                ((expected_deg - measured_deg).abs() > config.wheel_tolerance_deg).then_some(
+                    Mismatch::WheelAngle {
+                        expected_deg,
+                        measured_deg,
+                    },
+                )
+            }
+            Control::Accelerator | Control::Brake | Control::Clutch => {
+                let (expected, measured) = (model.travel(control), reading.travel(control));
+                ((expected - measured).abs() > config.travel_tolerance).then_some(
+                    Mismatch::Travel {
+                        control,
+                        expected,
+                        measured,
+                    },
+                )
+            }
+            Control::GearLever => (model.gear() != reading.lever.gear).then_some(Mismatch::Gear {
+                expected: model.gear(),
+                measured: reading.lever.gear,
+            }),
+            Control::Stalk => (Some(model.stalk()) != reading.stalk).then_some(Mismatch::Stalk {
+                expected: model.stalk(),
+                measured: reading.stalk,
+            }),
+            Control::Handbrake => {
+                (model.handbrake_on() != reading.handbrake.on).then_some(Mismatch::Handbrake {
+                    expected_on: model.handbrake_on(),
+                    measured_on: reading.handbrake.on,
+                })
+            }
+        };
+        if mismatch.is_some() {
+            return mismatch;
+        }
+    }
+    None
+}
+
+/// Runs `plan` on `plant` (from its current state) until every unit has finished or the
+/// first fault; refuses a configuration out of range.
+pub fn execute(
+    plan: &Plan,
+    bindings: &BindingSet,
+    plant: &mut dyn Plant,
+    config: &ExecConfig,
+) -> Result<ExecReport, ExecConfigError> {
+    let mut executor = Executor::new(bindings, plan.clone(), *config, plant)?;
+    while executor.step(plant) == Progress::Busy {}
+    Ok(executor.into_report())
+}
+
+/// What one [`Executor::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// It ran a control period and advanced the plant.
+    Busy,
+    /// Every unit has finished: nothing ran, the plant did not advance.
+    Idle,
+    /// A fault stopped it (in the report); nothing more will run.
+    Stopped,
+}
+
+/// The executor as a value: a plan that may grow as tasks arrive, run one control period at a
+/// time ([`Executor::step`]) — what a co-simulation loop drives. [`execute`] runs it to the
+/// end in one call.
+pub struct Executor<'b> {
+    bindings: &'b BindingSet,
+    config: ExecConfig,
+    plan: Plan,
+    states: Vec<State>,
+    waits_for: Vec<Vec<usize>>,
+    stepped_at: Vec<Option<u64>>,
+    period: u64,
+    n_done: usize,
+    /// Every bound grab: where a hand may regrab the rim, a foot regain its pad.
+    grips: Vec<(Limb, Control, Grip)>,
+    report: ExecReport,
+    stopped: bool,
+}
+
+impl<'b> Executor<'b> {
+    /// An executor for `plan`, starting at the plant's time; refuses a configuration out of
+    /// range.
+    pub fn new(
+        bindings: &'b BindingSet,
+        plan: Plan,
+        config: ExecConfig,
+        plant: &dyn Plant,
+    ) -> Result<Executor<'b>, ExecConfigError> {
+        config.check()?;
+        let grips = bindings
+            .iter()
+            .filter_map(|b| match (b.limb(), b.action()) {
+                (Some(limb), Some(Action::Grab(grip))) => Some((limb, b.control, grip.clone())),
+                _ => None,
+            })
+            .collect();
+        let mut executor = Executor {
+            bindings,
+            config,
+            plan,
+            states: Vec::new(),
+            waits_for: Vec::new(),
+            stepped_at: Vec::new(),
+            period: 0,
+            n_done: 0,
+            grips,
+            report: ExecReport {
+                executed: Vec::new(),
+                faults: Vec::new(),
+                start_s: plant.time_s(),
+                end_s: plant.time_s(),
+                n_comparisons: 0,
+                n_regrabs: 0,
+                turns: TurnFigures::default(),
+            },
+            stopped: false,
+        };
+        executor.extend_to_plan();
+        Ok(executor)
+    }
+
+    /// Adds the units of the plan not yet known to the executor.
+    fn extend_to_plan(&mut self) {
+        let units = self.plan.units();
+        for later in self.states.len()..units.len() {
+            let waits = (0..later)
+                .filter(|&earlier| match self.config.timing {
+                    Timing::Ticks => units[earlier].tick < units[later].tick,
+                    Timing::Async => self.plan.must_follow(later, earlier),
+                })
+                .collect();
+            self.waits_for.push(waits);
+            self.states.push(State::Pending);
+            self.stepped_at.push(None);
+        }
+    }
+
+    /// Schedules one more task after the plan's others (a planner command that arrived); its
+    /// units wait for what they must follow, finished or not.
+    pub fn push(&mut self, task: &PlannedTask) {
+        self.plan.push(self.bindings, task);
+        self.extend_to_plan();
+    }
+
+    /// The plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// What ran so far.
+    pub fn report(&self) -> &ExecReport {
+        &self.report
+    }
+
+    /// What ran.
+    pub fn into_report(self) -> ExecReport {
+        self.report
+    }
+
+    /// Whether every unit of a task has finished.
+    pub fn task_finished(&self, task: usize) -> bool {
+        (0..self.states.len())
+            .filter(|&u| self.plan.task_of(u) == task)
+            .all(|u| matches!(self.states[u], State::Done))
+    }
+
+    fn fail(&mut self, time_s: f64, action: String, kind: FaultKind) -> Progress {
+        self.report.faults.push(Fault {
+            time_s,
+            action,
+            kind,
+        });
+        self.report.end_s = time_s;
+        self.stopped = true;
+        Progress::Stopped
+    }
+
+    /// Starts what is ready and steps what runs at the plant's time, then — unless every unit
+    /// has finished or a fault stopped it — advances the plant by one control period.
+    pub fn step(&mut self, plant: &mut dyn Plant) -> Progress {
+        if self.stopped {
+            return Progress::Stopped;
+        }
+        let now = plant.time_s();
+        let n = self.states.len();
+        let dt = self.config.control_period_s;
+        // Until nothing more finishes at this instant (an event, or an action already where
+        // it should be, takes no time).
+        loop {
+            let mut finished_any = false;
+            for u in 0..n {
+                if matches!(self.states[u], State::Pending)
+                    && self.waits_for[u]
+                        .iter()
+                        .all(|&w| matches!(self.states[w], State::Done))
+                {
+                    let bound: Vec<_> = self.plan.units()[u]
+                        .terminals
+                        .iter()
+                        .map(|&t| self.bindings.get(t))
+                        .collect();
+                    match Module::start(&bound, plant, &self.grips) {
+                        Ok(module) => {
+                            self.states[u] = State::Running {
+                                module: Box::new(module),
+                                start_s: now,
+                            }
+                        }
+                        Err(kind) => {
+                            let action = unit_name(&self.plan, self.bindings, u);
+                            return self.fail(now, action, kind);
+                        }
+                    }
+                }
+            }
+            for u in 0..n {
+                if self.stepped_at[u] == Some(self.period) {
+                    continue;
+                }
+                let State::Running { module, start_s } = &mut self.states[u] else {
+                    continue;
+                };
+                self.stepped_at[u] = Some(self.period);
+                let start_s = *start_s;
+                match module.step(plant, now - start_s, dt) {
+                    Status::Running => {}
+                    Status::Failed(kind) => {
+                        let action = unit_name(&self.plan, self.bindings, u);
+                        return self.fail(now, action, kind);
+                    }
+                    Status::Done => {
+                        if let Some(turn) = module.turn() {
+                            self.report.turns.add(turn);
+                        }
+                        self.report.executed.push(ExecutedUnit {
+                            unit: u,
+                            task: self.plan.task_of(u),
+                            action: unit_name(&self.plan, self.bindings, u),
+                            start_s,
+                            end_s: now,
+                            planned_s: module.planned_s(),
+                            n_regrabs: module.n_corrections(),
+                            compared: false,
+                        });
+                        self.states[u] = State::Done;
+                        self.n_done += 1;
+                        finished_any = true;
+                        if compares(&self.plan, &self.states, u, &self.config) {
+                            if let Some(executed) = self.report.executed.last_mut() {
+                                executed.compared = true;
+                            }
+                            self.report.n_comparisons += 1;
+                            if let Some(mismatch) =
+                                check(&self.plan, &self.states, u, plant, &self.config)
+                            {
+                                let action = unit_name(&self.plan, self.bindings, u);
+                                return self.fail(now, action, FaultKind::Disagreement(mismatch));
+                            }
+                        }
+                    }
+                }
+            }
+            if !finished_any {
+                break;
+            }
+        }
+        self.report.end_s = now;
+        if self.n_done == n {
+            return Progress::Idle;
+        }
+        if now - self.report.start_s > self.config.max_duration_s {
+            let action = (0..n)
+                .find(|&u| matches!(self.states[u], State::Running { .. }))
+                .map_or_else(
+                    || "-".to_string(),
+                    |u| unit_name(&self.plan, self.bindings, u),
+                );
+            let limit_s = self.config.max_duration_s;
+            return self.fail(now, action, FaultKind::TooLong { limit_s });
+        }
+        let events = plant.advance(dt);
+        self.period += 1;
+        if plant.time_s().partial_cmp(&now) != Some(std::cmp::Ordering::Greater) {
+            let what = format!(
+                "its time went from {now} s to {} s in a step of {dt} s",
+                plant.time_s()
+            );
+            return self.fail(now, "-".into(), FaultKind::Instability { what });
+        }
+        for event in events {
+            let time_s = plant.time_s();
+            match event {
+                PlantEvent::Capture { .. } => {}
+                PlantEvent::Slip {
+                    limb,
+                    control,
+                    distance_m,
+                } => {
+                    let running = running_unit_of(&self.plan, &self.states, limb);
+                    // A turn or a press corrects a slip itself (the grammar never hears of it).
+                    if let Some(u) = running {
+                        if let State::Running { module, start_s } = &mut self.states[u] {
+                            let elapsed_s = time_s - *start_s;
+                            if module.correct_slip(plant, limb, elapsed_s) {
+                                self.report.n_regrabs += 1;
+                                continue;
+                            }
+                        }
+                    }
+                    let action = running.map_or_else(
+                        || "-".to_string(),
+                        |u| unit_name(&self.plan, self.bindings, u),
+                    );
+                    let kind = FaultKind::Slip {
+                        limb,
+                        control,
+                        distance_m,
+                    };
+                    return self.fail(time_s, action, kind);
+                }
+                PlantEvent::Instability { what } => {
+                    return self.fail(time_s, "-".into(), FaultKind::Instability { what });
+                }
+            }
+        }
+        Progress::Busy
+    }
+}
+
+fn running_unit_of(plan: &Plan, states: &[State], limb: Limb) -> Option<usize> {
+    (0..states.len()).find(|&u| {
+        matches!(states[u], State::Running { .. }) && plan.units()[u].limbs.contains(&limb)
+    })
+}
+
+/// Whether a comparison is due now that unit `u` has finished.
+fn compares(plan: &Plan, states: &[State], u: usize, config: &ExecConfig) -> bool {
+    let tick = plan.units()[u].tick;
+    match config.timing {
+        Timing::Ticks => plan
+            .units()
+            .iter()
+            .zip(states)
+            .all(|(unit, state)| unit.tick != tick || matches!(state, State::Done)),
+        Timing::Async => true,
+    }
+}
+
+/// The comparison due once unit `u` has finished, if any, and what disagrees.
+fn check(
+    plan: &Plan,
+    states: &[State],
+    u: usize,
+    plant: &dyn Plant,
+    config: &ExecConfig,
+) -> Option<Mismatch> {
+    if !compares(plan, states, u, config) {
+        return None;
+    }
+    let unit = &plan.units()[u];
+    let model = &plan.ticks()[unit.tick].model_after;
+    match config.timing {
+        Timing::Ticks => compare(plant, model, &Limb::ALL, &Control::ALL, config),
+        Timing::Async => {
+            let control_settled = plan.units().iter().zip(states).all(|(other, state)| {
+                other.tick != unit.tick
+                    || other.control != unit.control
+                    || matches!(state, State::Done)
+            });
+            let controls: &[Control] = if control_settled && !unit.limbs.is_empty() {
+                std::slice::from_ref(&unit.control)
+            } else {
+                &[]
+            };
+            compare(plant, model, &unit.limbs, controls, config)
+        }
+    }
+}

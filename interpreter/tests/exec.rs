@@ -1,0 +1,918 @@
+//! The execution layer on the kinematic plant: each action kind ends where the discrete model
+//! says, with terminal sequences built from the bindings (not from the shipped grammars, which
+//! change); faults are typed and name what failed.
+
+use chauffeur_grammar::system::{System, SystemTerminal};
+use chauffeur_interpreter::exec::{
+    execute, ExecConfig, FaultKind, Mismatch, Plan, PlannedTask, Timing,
+};
+use chauffeur_interpreter::plant::{
+    CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, KinematicConfig,
+    KinematicPlant, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
+};
+use chauffeur_interpreter::{
+    load_system, BindingSet, CockpitModel, Control, Gear, Grip, Limb, StalkPosition,
+};
+use std::path::Path;
+
+fn load() -> (System, BindingSet) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let loaded = load_system(&root.join("scenarios/systems/cockpit.toml"))
+        .unwrap_or_else(|errors| panic!("{errors:?}"));
+    let bindings = loaded.bindings.expect("the cockpit names its bindings");
+    (loaded.system, bindings)
+}
+
+fn terminals(bindings: &BindingSet, names: &[&str]) -> Vec<SystemTerminal> {
+    names
+        .iter()
+        .map(|n| {
+            bindings
+                .find(n)
+                .unwrap_or_else(|| panic!("no terminal {n}"))
+        })
+        .collect()
+}
+
+/// One task of the given terminals, planned from the parked model; the model must accept it
+/// (`command` names the task whose intent it carries out, e.g. where it leaves the wheel).
+fn plan(bindings: &BindingSet, command: Option<&str>, names: &[&str]) -> Plan {
+    let task = PlannedTask::new(command, &terminals(bindings, names));
+    let plan = Plan::new(bindings, CockpitModel::default(), &[task]);
+    assert!(plan.violations().is_empty(), "{:?}", plan.violations());
+    plan
+}
+
+/// The arc a bound turn terminal turns the wheel by, degrees.
+fn arc_deg(bindings: &BindingSet, name: &str) -> f64 {
+    match bindings.get(terminals(bindings, &[name])[0]).action() {
+        Some(chauffeur_interpreter::Action::Turn { arc_deg }) => *arc_deg,
+        other => panic!("{name} is not a turn: {other:?}"),
+    }
+}
+
+/// What a bound terminal is for: its binding's action.
+fn action(bindings: &BindingSet, name: &str) -> chauffeur_interpreter::Action {
+    bindings
+        .get(terminals(bindings, &[name])[0])
+        .action()
+        .cloned()
+        .unwrap_or_else(|| panic!("{name} is an event"))
+}
+
+fn run(
+    plan: &Plan,
+    bindings: &BindingSet,
+    plant: &mut dyn Plant,
+    timing: Timing,
+) -> chauffeur_interpreter::ExecReport {
+    let config = ExecConfig {
+        timing,
+        ..ExecConfig::default()
+    };
+    execute(plan, bindings, plant, &config).expect("a valid configuration")
+}
+
+/// One step left with both hands (the task `TurnLeft` means 15° left).
+const TWO_HAND_TURN: [&str; 6] = [
+    "wheel.PL1",
+    "wheel.PR1",
+    "wheel.LWL",
+    "wheel.RWL",
+    "wheel.LR",
+    "wheel.RR",
+];
+
+#[test]
+fn a_two_hand_turn_keeps_the_hands_coupled_and_ends_where_the_model_says() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(report.executed.len(), plan.units().len());
+        let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+        let arc = arc_deg(&bindings, "wheel.LWL"); // one LWL+RWL step of the bound arc
+        assert!((wheel_deg - arc).abs() <= 0.5, "{timing:?}: {wheel_deg}");
+        assert_eq!(report.turns.n_group_turns, 1);
+        assert!(
+            report.turns.max_arc_progress_difference_deg <= 2.0,
+            "{:?}",
+            report.turns
+        );
+        assert!(
+            report.turns.max_tracking_error_deg <= 1.0,
+            "{:?}",
+            report.turns
+        );
+        assert_eq!(plant.grasp(Limb::LeftHand), Grasp::Free);
+        // After every tick in ticks timing, after every action in async.
+        let n_compared = report.executed.iter().filter(|u| u.compared).count();
+        let expected = match timing {
+            Timing::Ticks => plan.ticks().len(),
+            Timing::Async => plan.units().len(),
+        };
+        assert_eq!(
+            (n_compared, report.n_comparisons),
+            (expected, expected),
+            "{timing:?}"
+        );
+    }
+}
+
+#[test]
+fn a_group_turn_takes_its_slowest_hand_s_time_and_the_hands_stay_together() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut config = KinematicConfig::default();
+    // The right hand at a fifth of the left's speed: a 15° arc of the 0.185 m rim is 48 mm,
+    // 0.91 s at 0.1 m/s (min-jerk peak 1.875 d/T), longer than the nominal 0.5 s.
+    config.limits[Limb::RightHand.index()] = LimbLimits {
+        max_speed_mps: 0.1,
+        max_accel_mps2: 3.0,
+    };
+    let mut plant = KinematicPlant::new(config);
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let arc_m = arc_deg(&bindings, "wheel.LWL").abs().to_radians()
+        * CockpitGeometry::default().rim_radius_m;
+    let slowest = 1.875 * arc_m / 0.1;
+    let turn = report
+        .executed
+        .iter()
+        .find(|u| u.action == "wheel.LWL+wheel.RWL")
+        .expect("a group turn ran");
+    assert!(turn.planned_s >= slowest - 1e-9, "{turn:?} vs {slowest}");
+    eprintln!("{turn:?}: {:?}", report.turns);
+    assert!(
+        report.turns.max_arc_progress_difference_deg <= 2.0,
+        "{:?}",
+        report.turns
+    );
+}
+
+#[test]
+fn a_press_reaches_the_bound_travel_and_holds_it() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &["brake.RFB", "brake.BP", "brake.BP", "brake.BH"],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let travel = plant.controls().travel(Control::Brake);
+    let chauffeur_interpreter::Action::Press(chauffeur_interpreter::PedalMove::By(step)) =
+        action(&bindings, "brake.BP")
+    else {
+        panic!("brake.BP is not a press by a step")
+    };
+    assert!(
+        (travel - 2.0 * step).abs() <= 0.03,
+        "{travel} against {step}"
+    );
+    let hold = report
+        .executed
+        .iter()
+        .find(|u| u.action == "brake.BH")
+        .expect("held");
+    // The hold is time: exactly its binding's duration, to the control period.
+    assert!(
+        (hold.end_s
+            - hold.start_s
+            - bindings
+                .get(terminals(&bindings, &["brake.BH"])[0])
+                .duration_s)
+            .abs()
+            <= 0.01 + 1e-9,
+        "{hold:?}"
+    );
+}
+
+#[test]
+fn the_lever_goes_across_in_the_neutral_plane_and_engages_first() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &[
+            "clutch.LFC",
+            "clutch.CDN",
+            "lever.PLV",
+            "lever.X12",
+            "lever.NF",
+        ],
+    );
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(plant.controls().lever.gear, Gear::First);
+    }
+}
+
+#[test]
+fn the_stalk_and_the_handbrake_end_in_their_bound_states() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &[
+            "brake.RFB",
+            "brake.BP",
+            "stalk.PST",
+            "stalk.SL",
+            "handbrake.PHB",
+            "handbrake.HBB",
+            "handbrake.HBD",
+        ],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let reading = plant.controls();
+    assert_eq!(reading.stalk, Some(StalkPosition::Left));
+    assert!(!reading.handbrake.on);
+    assert!(
+        reading.handbrake.angle_rad.abs() <= 0.02,
+        "{:?}",
+        reading.handbrake
+    );
+}
+
+#[test]
+fn lowering_the_handbrake_without_the_button_is_a_timeout_the_ratchet_causes() {
+    let (_, bindings) = load();
+    let task = PlannedTask::new(
+        None,
+        &terminals(&bindings, &["handbrake.PHB", "handbrake.HBD"]),
+    );
+    let plan = Plan::new(&bindings, CockpitModel::default(), &[task]);
+    // The model refuses it too.
+    assert_eq!(plan.violations().len(), 1, "{:?}", plan.violations());
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.action, "handbrake.HBD");
+    assert_eq!(
+        fault.kind,
+        FaultKind::MotionTimeout {
+            limb: Limb::RightHand,
+            mismatch: Mismatch::Handbrake {
+                expected_on: false,
+                measured_on: true
+            }
+        }
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, handbrake.HBD: right_hand's motion did not finish in time: the handbrake is on, expected off",
+            fault.time_s
+        )
+    );
+}
+
+#[test]
+fn a_grab_that_never_takes_hold_is_a_fault_naming_the_limb_and_the_point() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    let config = KinematicConfig {
+        capture_tolerance_m: -1.0, // the hand never closes on anything
+        ..KinematicConfig::default()
+    };
+    let mut plant = KinematicPlant::new(config);
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert!(
+        matches!(&fault.kind, FaultKind::CaptureTimeout { limb: Limb::LeftHand, point, distance_m } if point == "L1" && *distance_m < 1e-9),
+        "{fault:?}"
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PL1: left_hand did not take hold of L1 in time (0.000 m from it)",
+            fault.time_s
+        )
+    );
+}
+
+/// A kinematic plant whose wheel sensor reads 3° off.
+struct MisreadWheel(KinematicPlant);
+
+impl Plant for MisreadWheel {
+    fn time_s(&self) -> f64 {
+        self.0.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.0.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.0.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.0.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.0.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.0.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        let mut reading = self.0.controls();
+        reading.wheel_angle_rad += 3f64.to_radians();
+        reading
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.0.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.0.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.0.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.0.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        self.0.advance(dt_s)
+    }
+}
+
+#[test]
+fn a_plant_that_disagrees_with_the_model_is_a_fault_with_expected_and_measured() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut plant = MisreadWheel(KinematicPlant::new(KinematicConfig::default()));
+    let report = run(&plan, &bindings, &mut plant, Timing::Ticks);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    // The first tick (both grabs) ends with the wheel read at 3° where the model has 0°.
+    assert_eq!(fault.action, "wheel.PR1");
+    assert!(
+        matches!(fault.kind, FaultKind::Disagreement(Mismatch::WheelAngle { expected_deg, measured_deg })
+            if expected_deg == 0.0 && (measured_deg - 3.0).abs() < 1e-9),
+        "{fault:?}"
+    );
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PR1: the plant disagrees with the model: the wheel is at 3.00°, expected 0.00°",
+            fault.time_s
+        )
+    );
+}
+
+#[test]
+fn async_overlaps_different_limbs_and_takes_less_time_than_ticks() {
+    let (_, bindings) = load();
+    // The feet and the hands have nothing to do with each other here.
+    let plan = plan(
+        &bindings,
+        Some("TurnLeft"),
+        &[
+            "brake.RFB",
+            "wheel.PL1",
+            "brake.BP",
+            "wheel.PR1",
+            "brake.BP",
+            "clutch.LFC",
+            "clutch.CDN",
+            "wheel.LWL",
+            "wheel.RWL",
+        ],
+    );
+    let mut durations = Vec::new();
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        durations.push(report.duration_s());
+    }
+    assert!(durations[1] < durations[0], "{durations:?}");
+}
+
+fn span(report: &chauffeur_interpreter::ExecReport, action: &str) -> (f64, f64) {
+    let unit = report
+        .executed
+        .iter()
+        .find(|u| u.action == action)
+        .unwrap_or_else(|| panic!("{action} did not run: {:?}", report.executed));
+    (unit.start_s, unit.end_s)
+}
+
+#[test]
+fn async_lets_a_limb_go_ahead_of_another_s_earlier_tick_but_not_past_an_event() {
+    let (_, bindings) = load();
+    // Ticks: [RFB], [BP, PL1]. The hand has nothing to wait for in async timing.
+    let free = plan(&bindings, None, &["brake.RFB", "brake.BP", "wheel.PL1"]);
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&free, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert_eq!(span(&report, "wheel.PL1").0, 0.0);
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&free, &bindings, &mut plant, Timing::Ticks);
+    assert!(span(&report, "wheel.PL1").0 >= span(&report, "brake.RFB").1);
+    // An event between them is a barrier in both timings.
+    let barred = plan(&bindings, None, &["brake.RFB", "wheel.BRK", "wheel.PL1"]);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let report = run(&barred, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{:?}", report.faults);
+        let (rfb, brk, pl1) = (
+            span(&report, "brake.RFB"),
+            span(&report, "wheel.BRK"),
+            span(&report, "wheel.PL1"),
+        );
+        assert!(
+            rfb.1 > 0.0 && brk.0 >= rfb.1 && pl1.0 >= brk.1,
+            "{timing:?}: {rfb:?} {brk:?} {pl1:?}"
+        );
+    }
+}
+
+#[test]
+fn terminals_a_shared_command_dispatches_are_barriers() {
+    use chauffeur_grammar::generator::{Config, FirstPolicy};
+    use chauffeur_grammar::system::SystemGenerator;
+    use chauffeur_interpreter::exec::Origin;
+    let (system, bindings) = load();
+    let is_shared = |name: &String| system.targets(name).is_some_and(|t| t.len() > 1);
+    let mut generator =
+        SystemGenerator::new(&system, Config::default(), FirstPolicy).expect("generator");
+    let before = generator.snapshot();
+    let mut n_checked = 0;
+    for command in generator.planner_commands() {
+        generator.restore(&before);
+        let reaction = generator.react(&command).expect("reacts");
+        let task = PlannedTask::from_reaction(&system, Some(&command), &reaction);
+        let emitted: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
+        assert_eq!(emitted, reaction.emitted(), "{command}");
+        if !reaction.dispatched().iter().any(is_shared) {
+            continue;
+        }
+        n_checked += 1;
+        assert!(
+            task.emitted.iter().any(|e| e.origin == Origin::Shared),
+            "{command}"
+        );
+        let plan = Plan::new(
+            &bindings,
+            CockpitModel::default(),
+            std::slice::from_ref(&task),
+        );
+        for unit in plan.units() {
+            let shared = unit.terminals.iter().any(|t| {
+                task.emitted
+                    .iter()
+                    .any(|e| e.terminal == *t && e.origin == Origin::Shared)
+            });
+            assert!(!shared || unit.barrier, "{command}: {unit:?}");
+        }
+    }
+    assert!(
+        n_checked > 0,
+        "no planner command from the start dispatches a shared command"
+    );
+}
+
+#[test]
+fn a_configuration_out_of_range_is_refused_naming_the_field_and_the_range() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    for (config, message) in [
+        (
+            ExecConfig {
+                control_period_s: 0.0,
+                ..ExecConfig::default()
+            },
+            "`control_period_s` is 0, expected a period within 0.0001..1 s",
+        ),
+        (
+            ExecConfig {
+                wheel_tolerance_deg: f64::NAN,
+                ..ExecConfig::default()
+            },
+            "`wheel_tolerance_deg` is NaN, expected an angle within 0..360°",
+        ),
+        (
+            ExecConfig {
+                max_duration_s: -1.0,
+                ..ExecConfig::default()
+            },
+            "`max_duration_s` is -1, expected a duration within 0..86400 s",
+        ),
+    ] {
+        let mut plant = KinematicPlant::new(KinematicConfig::default());
+        let error = execute(&plan, &bindings, &mut plant, &config).expect_err("refused");
+        assert_eq!(error.to_string(), message);
+        assert_eq!(plant.time_s(), 0.0, "nothing ran");
+    }
+}
+
+#[test]
+fn a_run_longer_than_its_limit_stops_with_a_fault() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let config = ExecConfig {
+        max_duration_s: 0.5,
+        ..ExecConfig::default()
+    };
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = execute(&plan, &bindings, &mut plant, &config).expect("valid");
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.kind, FaultKind::TooLong { limit_s: 0.5 });
+    assert!(fault.time_s > 0.5 && fault.time_s <= 0.52, "{fault:?}");
+    assert_eq!(
+        fault.to_string(),
+        format!(
+            "at {:.3} s, wheel.PL1: the run has taken more than its limit of 0.5 s",
+            fault.time_s
+        )
+    );
+}
+
+/// A kinematic plant whose clock is stuck.
+struct StuckClock(KinematicPlant);
+
+impl Plant for StuckClock {
+    fn time_s(&self) -> f64 {
+        0.0
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.0.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.0.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.0.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.0.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.0.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.0.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.0.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.0.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.0.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.0.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        self.0.advance(dt_s)
+    }
+}
+
+#[test]
+fn a_plant_whose_time_stands_still_is_a_fault_not_a_hang() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["wheel.PL1"]);
+    let mut plant = StuckClock(KinematicPlant::new(KinematicConfig::default()));
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(
+        fault.to_string(),
+        "at 0.000 s, -: the plant went unstable: its time went from 0 s to 0 s in a step of 0.01 s"
+    );
+}
+
+#[test]
+fn a_hand_left_out_of_a_turn_holds_the_wheel_back_and_the_turn_times_out() {
+    let (_, bindings) = load();
+    let task = PlannedTask::new(
+        Some("TurnLeft"),
+        &terminals(&bindings, &["wheel.PL1", "wheel.PR1", "wheel.LWL"]),
+    );
+    let plan = Plan::new(&bindings, CockpitModel::default(), &[task]);
+    // The model calls it unsynchronized; the plant cannot do it either.
+    assert!(plan
+        .violations()
+        .iter()
+        .any(|v| v.kind == chauffeur_interpreter::ViolationKind::Unsynchronized));
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(fault.action, "wheel.LWL");
+    // The right hand, told to stay, holds the rim where it is: the wheel goes no further than
+    // the left hand's one step a period beyond the mean of the two.
+    assert!(
+        matches!(fault.kind, FaultKind::MotionTimeout { limb: Limb::LeftHand, mismatch: Mismatch::WheelAngle { expected_deg, measured_deg } }
+            if (expected_deg - arc_deg(&bindings, "wheel.LWL")).abs() < 1e-9 && measured_deg < 5.0),
+        "{fault:?}"
+    );
+}
+
+/// A kinematic plant whose right hand loses its grip on the wheel, up to `n_slips` times,
+/// each time the wheel has turned 2° since that hand last took hold.
+struct WeakGrip {
+    plant: KinematicPlant,
+    n_slips: usize,
+    held_at_rad: Option<f64>,
+}
+
+impl Plant for WeakGrip {
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.plant.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = self.plant.advance(dt_s);
+        let wheel = self.plant.controls().wheel_angle_rad;
+        let holds = self.plant.grasp(Limb::RightHand).control() == Some(Control::Wheel);
+        match (holds, self.held_at_rad) {
+            (true, None) => self.held_at_rad = Some(wheel),
+            (true, Some(at)) if self.n_slips > 0 && (wheel - at).abs() >= 2f64.to_radians() => {
+                self.plant.release(Limb::RightHand);
+                self.n_slips -= 1;
+                self.held_at_rad = None;
+                events.push(PlantEvent::Slip {
+                    limb: Limb::RightHand,
+                    control: Control::Wheel,
+                    distance_m: 0.0,
+                });
+            }
+            (false, _) => self.held_at_rad = None,
+            _ => {}
+        }
+        events
+    }
+}
+
+#[test]
+fn a_slip_in_a_turn_is_regrabbed_at_the_nearest_point_and_the_turn_completes() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    for timing in [Timing::Ticks, Timing::Async] {
+        let mut plant = WeakGrip {
+            plant: KinematicPlant::new(KinematicConfig::default()),
+            n_slips: 1,
+            held_at_rad: None,
+        };
+        let report = run(&plan, &bindings, &mut plant, timing);
+        assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
+        assert_eq!(report.n_regrabs, 1);
+        let turn = report
+            .executed
+            .iter()
+            .find(|u| u.action == "wheel.LWL+wheel.RWL")
+            .expect("the turn ran");
+        assert_eq!(turn.n_regrabs, 1);
+        let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+        let arc = arc_deg(&bindings, "wheel.LWL");
+        assert!((wheel_deg - arc).abs() <= 0.5, "{wheel_deg} against {arc}");
+        assert!(
+            report.turns.max_arc_progress_difference_deg <= 2.0,
+            "{:?}",
+            report.turns
+        );
+    }
+}
+
+#[test]
+fn a_turn_that_keeps_slipping_is_a_fault_after_its_regrabs() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, Some("TurnLeft"), &TWO_HAND_TURN);
+    let mut plant = WeakGrip {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        n_slips: 10,
+        held_at_rad: None,
+    };
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert_eq!(
+        report.n_regrabs,
+        chauffeur_interpreter::exec::turn::MAX_REGRABS
+    );
+    assert_eq!(fault.action, "wheel.LWL+wheel.RWL");
+    assert_eq!(
+        fault.kind,
+        FaultKind::Slip {
+            limb: Limb::RightHand,
+            control: Control::Wheel,
+            distance_m: 0.0
+        }
+    );
+}
+
+#[test]
+fn tasks_pushed_as_they_arrive_run_as_the_same_plan_would() {
+    use chauffeur_interpreter::exec::{Executor, Progress};
+    let (_, bindings) = load();
+    let turn = PlannedTask::new(Some("TurnLeft"), &terminals(&bindings, &TWO_HAND_TURN));
+    let brake = PlannedTask::new(None, &terminals(&bindings, &["brake.RFB", "brake.BP"]));
+    let config = ExecConfig {
+        timing: Timing::Ticks,
+        ..ExecConfig::default()
+    };
+    // In ticks: the turn to its end, then the brake, is the two-task plan.
+    let both = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        &[turn.clone(), brake.clone()],
+    );
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let batch = execute(&both, &bindings, &mut plant, &config).expect("valid");
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let first = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        std::slice::from_ref(&turn),
+    );
+    let mut executor = Executor::new(&bindings, first, config, &plant).expect("valid");
+    while executor.step(&mut plant) == Progress::Busy {}
+    assert!(executor.task_finished(0));
+    executor.push(&brake);
+    assert!(!executor.task_finished(1));
+    while executor.step(&mut plant) == Progress::Busy {}
+    assert!(executor.task_finished(1));
+    assert_eq!(executor.report(), &batch);
+
+    // In async, a task that arrives while another runs starts at once on its free limb.
+    let config = ExecConfig::default();
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let first = Plan::new(
+        &bindings,
+        CockpitModel::default(),
+        std::slice::from_ref(&turn),
+    );
+    let mut executor = Executor::new(&bindings, first, config, &plant).expect("valid");
+    while plant.time_s() < 0.5 {
+        assert_eq!(executor.step(&mut plant), Progress::Busy);
+    }
+    let arrival_s = plant.time_s();
+    executor.push(&brake);
+    while executor.step(&mut plant) == Progress::Busy {}
+    let report = executor.into_report();
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let rfb = report
+        .executed
+        .iter()
+        .find(|u| u.action == "brake.RFB")
+        .expect("ran");
+    assert_eq!((rfb.task, rfb.start_s), (1, arrival_s));
+    let release = report
+        .executed
+        .iter()
+        .find(|u| u.action == "wheel.RR")
+        .expect("ran");
+    assert!(rfb.start_s < release.end_s, "{rfb:?} {release:?}");
+}
+
+/// A kinematic plant whose right foot loses the brake's pad once, at a travel of 0.2.
+struct SlipperyPad {
+    plant: KinematicPlant,
+    slipped: bool,
+}
+
+impl Plant for SlipperyPad {
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        self.plant.contact_force_n(limb)
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = self.plant.advance(dt_s);
+        if !self.slipped && self.plant.controls().travel(Control::Brake) >= 0.2 {
+            self.slipped = true;
+            self.plant.release(Limb::RightFoot);
+            events.push(PlantEvent::Slip {
+                limb: Limb::RightFoot,
+                control: Control::Brake,
+                distance_m: 0.0,
+            });
+        }
+        events
+    }
+}
+
+#[test]
+fn a_foot_that_loses_its_pad_mid_press_comes_back_and_presses_on() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["brake.RFB", "brake.BP", "brake.BP"]);
+    let mut plant = SlipperyPad {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        slipped: false,
+    };
+    let report = run(&plan, &bindings, &mut plant, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert!(plant.slipped);
+    assert_eq!(report.n_regrabs, 1);
+    let press = report
+        .executed
+        .iter()
+        .find(|u| u.n_regrabs == 1)
+        .expect("a press regained its pad");
+    assert!(press.action == "brake.BP", "{press:?}");
+    let chauffeur_interpreter::Action::Press(chauffeur_interpreter::PedalMove::By(step)) =
+        action(&bindings, "brake.BP")
+    else {
+        panic!("brake.BP is not a press by a step")
+    };
+    let travel = plant.controls().travel(Control::Brake);
+    assert!((travel - 2.0 * step).abs() <= 0.03, "{travel}");
+}
