@@ -13,11 +13,15 @@
 //! - [`model`]: the discrete cockpit model that referees every terminal;
 //! - [`referee`]: bindings + model, fed one reaction at a time;
 //! - [`verify`](mod@verify): exhaustive exploration of a system against the model, bounded in states and
-//!   memory.
+//!   memory;
+//! - [`plant`]: the [`Plant`] trait the execution drives (sense, command, grasp, advance) and
+//!   [`KinematicPlant`], an ideal kinematic cockpit for tests;
+//! - [`exec`]: one execution module per action kind, the plan of a task stream and the
+//!   executor (tick or async timing) that runs it on a plant and compares it with the model.
 //!
 //! The interpreter parses no grammar (it takes a loaded [`System`](chauffeur_grammar::system::System)
 //! and its typed terminals, [`SystemTerminal`](chauffeur_grammar::system::SystemTerminal)) and
-//! reaches no physics: the plant comes in through a trait in a later issue.
+//! reaches no physics: a physical plant comes in through [`Plant`], implemented outside.
 
 #![warn(missing_docs)]
 

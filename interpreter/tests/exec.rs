@@ -475,13 +475,21 @@ fn terminals_a_shared_command_dispatches_are_barriers() {
             CockpitModel::default(),
             std::slice::from_ref(&task),
         );
-        for unit in plan.units() {
-            let shared = unit.terminals.iter().any(|t| {
-                task.emitted
-                    .iter()
-                    .any(|e| e.terminal == *t && e.origin == Origin::Shared)
-            });
-            assert!(!shared || unit.barrier, "{command}: {unit:?}");
+        // By position: a terminal can be emitted twice in a task (a grab for a component
+        // command, the same grab again for a shared one), with a different origin each time.
+        let mut position = 0;
+        for (index, planned) in plan.ticks().iter().enumerate() {
+            for &terminal in &planned.tick.terminals {
+                if task.emitted[position].origin == Origin::Shared {
+                    let unit = plan
+                        .units()
+                        .iter()
+                        .find(|u| u.tick == index && u.terminals.contains(&terminal))
+                        .expect("every terminal is in a unit of its tick");
+                    assert!(unit.barrier, "{command}: {unit:?}");
+                }
+                position += 1;
+            }
         }
     }
     assert!(
