@@ -4,7 +4,7 @@
 
 use chauffeur_grammar::system::{System, SystemTerminal};
 use chauffeur_interpreter::exec::{
-    execute, ExecConfig, FaultKind, Mismatch, Plan, PlannedTask, Timing,
+    execute, ExecConfig, Executor, FaultKind, Mismatch, Plan, PlannedTask, Timing,
 };
 use chauffeur_interpreter::plant::{
     CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, KinematicConfig,
@@ -210,6 +210,22 @@ fn the_lever_goes_across_in_the_neutral_plane_and_engages_first() {
         let report = run(&plan, &bindings, &mut plant, timing);
         assert!(report.faults.is_empty(), "{timing:?}: {:?}", report.faults);
         assert_eq!(plant.controls().lever.gear, Gear::First);
+        // The lever goes into gear only once the clutch is down, in async timing too (the
+        // clutch and the lever are coupled: another limb, another control, one rule).
+        let span = |name: &str| {
+            let unit = report
+                .executed
+                .iter()
+                .find(|u| u.action == name)
+                .unwrap_or_else(|| panic!("{name} ran"));
+            (unit.start_s, unit.end_s)
+        };
+        assert!(
+            span("lever.NF").0 >= span("clutch.CDN").1,
+            "{timing:?}: lever.NF {:?} overlaps clutch.CDN {:?}",
+            span("lever.NF"),
+            span("clutch.CDN")
+        );
     }
 }
 
@@ -923,4 +939,22 @@ fn a_foot_that_loses_its_pad_mid_press_comes_back_and_presses_on() {
     };
     let travel = plant.controls().travel(Control::Brake);
     assert!((travel - 2.0 * step).abs() <= 0.03, "{travel}");
+}
+
+#[test]
+fn a_limb_limit_of_zero_or_nan_is_refused_before_anything_runs() {
+    let (_, bindings) = load();
+    for bad in [0.0, f64::NAN, -1.0, f64::INFINITY] {
+        let mut config = KinematicConfig::default();
+        config.limits[Limb::LeftHand.index()].max_speed_mps = bad;
+        let plant = KinematicPlant::new(config);
+        let plan = plan(&bindings, None, &["wheel.PL1"]);
+        let error = Executor::new(&bindings, plan, ExecConfig::default(), &plant)
+            .err()
+            .expect("refused");
+        assert_eq!(
+            error.to_string(),
+            format!("`max_speed_mps` is {bad}, expected a finite limit above 0 for every limb")
+        );
+    }
 }

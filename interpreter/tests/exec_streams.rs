@@ -308,9 +308,16 @@ fn the_streams_are_not_empty() {
     }
     let long: Vec<&Figures> = figures.iter().filter(|f| f.n_tasks == 8).collect();
     assert!(long.len() >= 4, "{figures:?}");
+    // Async is never slower (the property checks it on every stream); it is strictly faster
+    // where limbs on controls no rule couples can overlap — the wheel's hands while the feet
+    // work the pedals. The drivetrain's controls run in the schedule's order (a gear after the
+    // clutch, neutral after the stop), so a stream of drivetrain work gains nothing.
+    // Seeds 1–8 (2026-12-15): 2 of the 5 long streams faster in async (27.16 s against 27.66 s,
+    // 38.25 against 39.72); the other three all drivetrain and barriers.
+    let faster = long.iter().filter(|f| f.async_s < f.ticks_s).count();
+    assert!(faster >= 1, "{long:?}");
     for f in long {
-        // A long stream has limbs with nothing to wait for: async is strictly faster.
-        assert!(f.n_units > 8 && f.async_s < f.ticks_s, "{f:?}");
+        assert!(f.n_units > 8 && f.async_s <= f.ticks_s, "{f:?}");
         assert!(f.max_arc_progress_difference_deg <= 2.0, "{f:?}");
         assert!(f.max_accel_mps2.iter().all(|&a| a > 0.0), "{f:?}");
     }

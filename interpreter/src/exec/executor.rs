@@ -260,7 +260,8 @@ fn compare(
                     model.wheel_angle_deg(),
                     reading.wheel_angle_rad.to_degrees(),
                 );
-                ((expected_deg - measured_deg).abs() > config.wheel_tolerance_deg).then_some(
+                // A NaN reading disagrees rather than passing every check.
+                outside(expected_deg - measured_deg, config.wheel_tolerance_deg).then_some(
                     Mismatch::WheelAngle {
                         expected_deg,
                         measured_deg,
@@ -269,13 +270,11 @@ fn compare(
             }
             Control::Accelerator | Control::Brake | Control::Clutch => {
                 let (expected, measured) = (model.travel(control), reading.travel(control));
-                ((expected - measured).abs() > config.travel_tolerance).then_some(
-                    Mismatch::Travel {
-                        control,
-                        expected,
-                        measured,
-                    },
-                )
+                outside(expected - measured, config.travel_tolerance).then_some(Mismatch::Travel {
+                    control,
+                    expected,
+                    measured,
+                })
             }
             Control::GearLever => (model.gear() != reading.lever.gear).then_some(Mismatch::Gear {
                 expected: model.gear(),
@@ -351,6 +350,23 @@ impl<'b> Executor<'b> {
         plant: &dyn Plant,
     ) -> Result<Executor<'b>, ExecConfigError> {
         config.check()?;
+        // Every limb's limits finite and positive: a zero or NaN limit would plan NaN
+        // trajectories and run to the time limit.
+        for limb in Limb::ALL {
+            let limits = plant.limits(limb);
+            for (field, value) in [
+                ("max_speed_mps", limits.max_speed_mps),
+                ("max_accel_mps2", limits.max_accel_mps2),
+            ] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(ExecConfigError {
+                        field,
+                        value,
+                        expected: "a finite limit above 0 for every limb",
+                    });
+                }
+            }
+        }
         let grips = bindings
             .iter()
             .filter_map(|b| match (b.limb(), b.action()) {
@@ -610,6 +626,12 @@ fn compares(plan: &Plan, states: &[State], u: usize, config: &ExecConfig) -> boo
     }
 }
 
+/// Whether a difference is outside a tolerance; a NaN difference (a NaN reading) is.
+fn outside(difference: f64, tolerance: f64) -> bool {
+    use std::cmp::Ordering::{Equal, Less};
+    !matches!(difference.abs().partial_cmp(&tolerance), Some(Less | Equal))
+}
+
 /// The comparison due once unit `u` has finished, if any, and what disagrees.
 fn check(
     plan: &Plan,
@@ -638,5 +660,17 @@ fn check(
             };
             compare(plant, model, &unit.limbs, controls, config)
         }
+    }
+}
+
+#[cfg(test)]
+mod test {
+    #[test]
+    fn a_nan_reading_is_outside_every_tolerance() {
+        assert!(!super::outside(0.5, 1.0));
+        assert!(!super::outside(-1.0, 1.0));
+        assert!(super::outside(1.5, 1.0));
+        assert!(super::outside(f64::NAN, 1.0));
+        assert!(super::outside(f64::INFINITY, 1.0));
     }
 }

@@ -64,12 +64,16 @@ impl Grab {
             velocity: Vec3::ZERO,
             acceleration: Vec3::ZERO,
         };
+        // From a hand still moving (a release just before), the approach may need longer than
+        // the distance alone says.
+        let approach = PointTrajectory::to_rest_within(from, pre, approach_s, limits);
+        let approach_s = approach.duration_s();
         Ok(Grab {
             limb,
             control,
             grip: grip.clone(),
             site: site.position,
-            approach: PointTrajectory::to_rest(from, pre, approach_s),
+            approach,
             insert: PointTrajectory::to_rest(at_pre, site.position, insert_s),
             approach_s,
             planned_s: approach_s + insert_s,

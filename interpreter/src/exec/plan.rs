@@ -263,15 +263,36 @@ impl Plan {
     }
 
     /// Whether unit `later` must wait for unit `earlier` in asynchronous timing (the partial
-    /// order of the discrete schedule).
+    /// order of the discrete schedule): a barrier, a shared limb, a shared control, or two
+    /// controls a model rule couples ([`coupled`]).
     pub fn must_follow(&self, later: usize, earlier: usize) -> bool {
         let (a, b) = (&self.units[earlier], &self.units[later]);
         a.tick < b.tick
             && (a.barrier
                 || b.barrier
                 || a.control == b.control
+                || coupled(a.control, b.control)
                 || a.limbs.iter().any(|l| b.limbs.contains(l)))
     }
+}
+
+/// Whether the discrete model judges `a` and `b` together, so that running their units out of
+/// the schedule's order could break a rule the schedule keeps: the drivetrain (a gear needs the
+/// clutch down; the car is held by the brake, the handbrake or a gear with the clutch up; the
+/// throttle is off while the lever moves) and a lane change's signal before its steering.
+pub fn coupled(a: Control, b: Control) -> bool {
+    let drivetrain = |c: Control| {
+        matches!(
+            c,
+            Control::Accelerator
+                | Control::Brake
+                | Control::Clutch
+                | Control::GearLever
+                | Control::Handbrake
+        )
+    };
+    let signalling = |c: Control| matches!(c, Control::Wheel | Control::Stalk);
+    (drivetrain(a) && drivetrain(b)) || (signalling(a) && signalling(b))
 }
 
 #[cfg(test)]
@@ -440,8 +461,15 @@ mod test {
                 "b.RFB b.BP l.PLV",
                 "l.PLV",
                 "b.RFB",
+                true,
+                "no barrier, but the brake and the lever are coupled (the drivetrain)",
+            ),
+            (
+                "b.RFB b.BP w.PL1",
+                "w.PL1",
+                "b.BP",
                 false,
-                "the same terminal from a component's own command",
+                "no barrier, and the wheel is not coupled to the brake",
             ),
             (
                 "b.RFB l.PLV*",

@@ -48,7 +48,7 @@ impl Release {
         };
         Ok(Release {
             limb,
-            retreat: PointTrajectory::to_rest(from, to, duration_s),
+            retreat: PointTrajectory::to_rest_within(from, to, duration_s, plant.limits(limb)),
             to,
         })
     }

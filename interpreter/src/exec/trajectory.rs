@@ -134,6 +134,41 @@ impl PointTrajectory {
         self.axes[0].duration_s()
     }
 
+    /// From a state to rest at `to`, over at least `duration_s` and long enough that the
+    /// planned speed and acceleration stay within `limits`. [`min_duration_s`] is exact for a
+    /// start at rest; a start in motion (a grab right after a release) can need longer, so the
+    /// duration is stretched by the planned peaks' excess, sampled, a few times over. A start
+    /// that already exceeds the limits keeps the longest duration tried.
+    pub fn to_rest_within(
+        from: PointSample,
+        to: Vec3,
+        duration_s: f64,
+        limits: LimbLimits,
+    ) -> PointTrajectory {
+        const SAMPLES: usize = 64;
+        const ROUNDS: usize = 6;
+        let mut duration_s = duration_s;
+        let mut trajectory = PointTrajectory::to_rest(from, to, duration_s);
+        for _ in 0..ROUNDS {
+            let (mut speed, mut accel) = (0.0f64, 0.0f64);
+            for i in 1..SAMPLES {
+                let s = trajectory.at(duration_s * i as f64 / SAMPLES as f64);
+                speed = speed.max(s.velocity.norm());
+                accel = accel.max(s.acceleration.norm());
+            }
+            let stretch =
+                (speed / limits.max_speed_mps).max((accel / limits.max_accel_mps2).sqrt());
+            // NaN (a NaN state) stretches nothing either.
+            if stretch.partial_cmp(&1.0) != Some(std::cmp::Ordering::Greater) {
+                break;
+            }
+            // A little more than the excess: the peaks move as the duration grows.
+            duration_s *= stretch * 1.02;
+            trajectory = PointTrajectory::to_rest(from, to, duration_s);
+        }
+        trajectory
+    }
+
     /// The state at `t`.
     pub fn at(&self, t: f64) -> PointSample {
         let [x, y, z] = self.axes.map(|q| q.at(t));
