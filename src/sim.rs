@@ -6,7 +6,8 @@ use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_physics::cockpit::PedalKind;
 use chauffeur_physics::disturbance::{load_disturbance, MAX_DURATION_S};
 use chauffeur_physics::robot::{check_driver_frames, load_kinematics};
-use chauffeur_physics::sim::{run_wheel_sim, SimConfig};
+use chauffeur_physics::runs::{run_wheel_turn, WheelTurnConfig};
+use chauffeur_physics::world::WorldConfig;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::process::ExitCode;
@@ -102,17 +103,20 @@ pub fn run(
         }
         None => None,
     };
-    let config = SimConfig {
+    let config = WheelTurnConfig {
         seconds,
-        disturbance,
-        solver_iterations: physics.solver_iterations,
-        lock_torso: physics.lock_torso,
         pedals,
-        ..SimConfig::default()
+        world: WorldConfig {
+            disturbance,
+            solver_iterations: physics.solver_iterations,
+            lock_torso: physics.lock_torso,
+            ..WorldConfig::default()
+        },
+        ..WheelTurnConfig::default()
     };
     // Progress redrawn in place only on a terminal: in a log, `\r` lines run together.
     let show_progress = seconds > 3.0 && std::io::stderr().is_terminal();
-    let summary = run_wheel_sim(&cockpit, &robot, &kinematics, &config, |t| {
+    let summary = run_wheel_turn(&cockpit, &robot, &kinematics, &config, |t| {
         if show_progress {
             let mut err = std::io::stderr().lock();
             let _ = write!(err, "\rchauffeur: sim: {t:.0} / {seconds:.0} s");
@@ -126,7 +130,7 @@ pub fn run(
     for slip in &summary.grasp_slips {
         output::note(&format!(
             "chauffeur: sim: the {} hand slipped at {:.3} s under {:.1} N",
-            slip.hand, slip.time_s, slip.force_n
+            slip.side, slip.time_s, slip.force_n
         ));
     }
     let stdout = std::io::stdout();

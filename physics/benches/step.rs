@@ -3,52 +3,59 @@
 //! handbrake), both hands grasping the rim, the feet resting off their pedals — in µs, with each setting tried
 //! printed side by side (see `benches/README.md` for the figures and what they cost).
 
-use chauffeur_physics::sim::{SimConfig, WheelSim};
 use chauffeur_physics::testing::seated;
+use chauffeur_physics::world::{SeatedWorld, WorldConfig};
 use criterion::{criterion_group, criterion_main, Criterion};
 use rapier3d::prelude::*;
 use std::time::Instant;
 
-fn world(config: &SimConfig) -> WheelSim {
+fn world(config: &WorldConfig) -> SeatedWorld {
     seated(config)
 }
 
-fn per_step(sim: &mut WheelSim, n: usize) -> f64 {
+/// One step; a bench world that goes unstable is a broken build, not bad input.
+fn step_once(sim: &mut SeatedWorld) {
+    if let Err(error) = sim.step() {
+        panic!("{error}");
+    }
+}
+
+fn per_step(sim: &mut SeatedWorld, n: usize) -> f64 {
     let started = Instant::now();
     for _ in 0..n {
-        sim.physics_step();
+        step_once(sim);
     }
     started.elapsed().as_secs_f64() * 1e6 / n as f64
 }
 
-fn no_sleeping(sim: &mut WheelSim) {
+fn no_sleeping(sim: &mut SeatedWorld) {
     for (_, body) in sim.world.bodies.iter_mut() {
         body.activation_mut().time_until_sleep = Real::MAX;
     }
 }
 
-fn no_ccd(sim: &mut WheelSim) {
+fn no_ccd(sim: &mut SeatedWorld) {
     sim.world.integration_parameters.max_ccd_substeps = 0;
 }
 
-fn no_collision_groups(sim: &mut WheelSim) {
+fn no_collision_groups(sim: &mut SeatedWorld) {
     for (_, collider) in sim.world.colliders.iter_mut() {
         collider.set_collision_groups(InteractionGroups::all());
     }
 }
 
 /// The right foot holding the brake at half travel (legs awake, foot–pad contact).
-fn braking(sim: &mut WheelSim) {
+fn braking(sim: &mut SeatedWorld) {
     sim.command_pedal(chauffeur_physics::cockpit::PedalKind::Brake, 0.5);
     for step in 0..1500 {
         if step % 10 == 0 {
             sim.control_feet(0.01);
         }
-        sim.physics_step();
+        step_once(sim);
     }
 }
 
-type Tweak = fn(&mut WheelSim);
+type Tweak = fn(&mut SeatedWorld);
 
 fn step(c: &mut Criterion) {
     println!();
@@ -56,36 +63,36 @@ fn step(c: &mut Criterion) {
     println!(
         "(after 3 s; Rapier puts them to sleep within 1 s), and with sleeping off (legs awake)"
     );
-    let driven = SimConfig {
+    let driven = WorldConfig {
         lock_torso: false,
-        ..SimConfig::default()
+        ..WorldConfig::default()
     };
-    let iterations = |n: usize, lock_torso: bool| SimConfig {
+    let iterations = |n: usize, lock_torso: bool| WorldConfig {
         solver_iterations: n,
         lock_torso,
-        ..SimConfig::default()
+        ..WorldConfig::default()
     };
-    let settings: [(&str, SimConfig, Option<Tweak>); 11] = [
+    let settings: [(&str, WorldConfig, Option<Tweak>); 11] = [
         ("torso driven, 4 iterations", iterations(4, false), None),
         ("torso driven, 2 iterations", driven.clone(), None),
         ("torso driven, 1 iteration", iterations(1, false), None),
         ("torso locked, 4 iterations", iterations(4, true), None),
         (
             "torso locked, 2 iterations (default)",
-            SimConfig::default(),
+            WorldConfig::default(),
             None,
         ),
         ("torso locked, 1 iteration", iterations(1, true), None),
-        ("default, CCD off", SimConfig::default(), Some(no_ccd)),
+        ("default, CCD off", WorldConfig::default(), Some(no_ccd)),
         (
             "default, no collision groups",
-            SimConfig::default(),
+            WorldConfig::default(),
             Some(no_collision_groups),
         ),
         ("1 iteration, CCD off", iterations(1, true), Some(no_ccd)),
         (
             "default, right foot braking",
-            SimConfig::default(),
+            WorldConfig::default(),
             Some(braking),
         ),
         (
@@ -113,18 +120,18 @@ fn step(c: &mut Criterion) {
         }
         println!("  {name:<38} {:>11.1} {:>10.1}", figures[0], figures[1]);
     }
-    let mut sim = world(&SimConfig::default());
+    let mut sim = world(&WorldConfig::default());
     no_sleeping(&mut sim);
     c.bench_function("step/full_world_default_awake", |b| {
-        b.iter(|| sim.physics_step())
+        b.iter(|| step_once(&mut sim))
     });
-    let mut sim = world(&SimConfig {
+    let mut sim = world(&WorldConfig {
         solver_iterations: 1,
-        ..SimConfig::default()
+        ..WorldConfig::default()
     });
     no_sleeping(&mut sim);
     c.bench_function("step/full_world_1_iteration_awake", |b| {
-        b.iter(|| sim.physics_step())
+        b.iter(|| step_once(&mut sim))
     });
 }
 

@@ -8,8 +8,11 @@
 //!   handbrake), each characterised by tests.
 //! - [`disturbance`] — seeded car-body motion (roads through a suspension, sweeps, impulses)
 //!   and acceleration profiles.
-//! - [`sim`] — the whole seated world: hands grasping the rim, feet pressing pedals by
-//!   contact, the car-frame loads of a disturbance, the wheel-turning run of `chauffeur sim`.
+//! - [`world`] — the whole seated world you give commands to: hands that grasp and release the
+//!   rim and follow task-space targets, feet pressing pedals by contact, the car-frame loads of
+//!   a disturbance, and what it senses.
+//! - [`runs`] — fixed motions on the world's public API: the wheel-turning run of
+//!   `chauffeur sim`.
 //! - [`diagnostic`] — the codes (`P0xx`) of what can be wrong in the cockpit, disturbance and
 //!   URDF files; each loader's error renders its diagnostic with a source snippet.
 //! - [`characterize`] — each mechanism's measured characteristic, as curves.
@@ -22,6 +25,7 @@ pub mod diagnostic;
 pub mod disturbance;
 mod location;
 pub mod robot;
-pub mod sim;
+pub mod runs;
 #[doc(hidden)]
 pub mod testing;
+pub mod world;

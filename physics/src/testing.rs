@@ -6,7 +6,7 @@
 use crate::cockpit::{load_cockpit, CockpitConfig};
 use crate::disturbance::{load_disturbance, Disturbance};
 use crate::robot::{load_kinematics, Kinematics};
-use crate::sim::{SimConfig, WheelSim};
+use crate::world::{SeatedWorld, Side, WorldConfig};
 use std::path::{Path, PathBuf};
 
 /// A file under the repository's `scenarios/`, e.g. `cockpit/compact_car.toml`.
@@ -32,8 +32,20 @@ pub fn disturbance(name: &str, seed: u64) -> Disturbance {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// REEM-C seated in the compact car with its hands on the wheel (see [`WheelSim::new`]).
-pub fn seated(config: &SimConfig) -> WheelSim {
+/// REEM-C seated in the compact car with both hands grasping the rim where they rest, at 9 and
+/// 3 o'clock (see [`SeatedWorld::new`], [`SeatedWorld::grasp`]).
+pub fn seated(config: &WorldConfig) -> SeatedWorld {
+    let mut world = seated_free(config);
+    for side in Side::ALL {
+        world
+            .grasp(side, SeatedWorld::seated_rim_angle(side))
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+    world
+}
+
+/// REEM-C seated in the compact car, its hands resting on the rim without grasping it.
+pub fn seated_free(config: &WorldConfig) -> SeatedWorld {
     let (robot, kinematics) = reemc();
-    WheelSim::new(&compact_car(), &robot, &kinematics, config).unwrap_or_else(|e| panic!("{e}"))
+    SeatedWorld::new(&compact_car(), &robot, &kinematics, config).unwrap_or_else(|e| panic!("{e}"))
 }

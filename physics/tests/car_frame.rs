@@ -3,7 +3,7 @@
 //! world — gravity, heave, pitch and roll with their Euler, centrifugal and Coriolis terms.
 
 use chauffeur_physics::disturbance::parse_disturbance;
-use chauffeur_physics::sim::car_frame_loads;
+use chauffeur_physics::world::car_frame_loads;
 use rapier3d::prelude::*;
 
 fn ball(world: &mut PhysicsWorld, at: Vector) -> RigidBodyHandle {

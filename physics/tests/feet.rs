@@ -4,32 +4,32 @@
 
 use chauffeur_physics::cockpit::PedalKind;
 use chauffeur_physics::disturbance::parse_disturbance;
-use chauffeur_physics::sim::{SimConfig, WheelSim};
 use chauffeur_physics::testing::seated;
+use chauffeur_physics::world::{SeatedWorld, WorldConfig};
 
-fn sim() -> WheelSim {
-    seated(&SimConfig::default())
+fn sim() -> SeatedWorld {
+    seated(&WorldConfig::default())
 }
 
 /// Steps `steps` ms with the feet's IK at 100 Hz; returns the largest foot IK residual.
-fn run(sim: &mut WheelSim, steps: usize) -> f64 {
+fn run(sim: &mut SeatedWorld, steps: usize) -> f64 {
     let mut worst: f64 = 0.0;
     for step in 0..steps {
         if step % 10 == 0 {
             worst = worst.max(sim.control_feet(0.01));
         }
-        sim.physics_step();
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
     }
     worst
 }
 
-fn travel(sim: &WheelSim, kind: PedalKind) -> f64 {
+fn travel(sim: &SeatedWorld, kind: PedalKind) -> f64 {
     sim.pedal(kind).travel(&sim.world)
 }
 
 /// The torque the foot's contact must supply at the pedal's present angle: the spring less
 /// the arm's own weight, N·m.
-fn held_torque(sim: &WheelSim, kind: PedalKind) -> f64 {
+fn held_torque(sim: &SeatedWorld, kind: PedalKind) -> f64 {
     let pedal = sim.pedal(kind);
     let phi = pedal.angle_rad(&sim.world);
     pedal.params().spring_torque(phi) - pedal.params().weight_torque(phi)
@@ -118,7 +118,10 @@ const DEEP_POTHOLE: &str = "duration_s = 3.0\n[road]\nspeed_mps = 15.0\nwheelbas
 fn idle_foot_travel_in_the_pothole(sleeping: bool) -> f64 {
     let disturbance = parse_disturbance("deep_pothole.toml", DEEP_POTHOLE, 1, 0.001)
         .unwrap_or_else(|e| panic!("{e}"));
-    let mut sim = sim();
+    let mut sim = seated(&WorldConfig {
+        disturbance: Some(disturbance),
+        ..WorldConfig::default()
+    });
     if !sleeping {
         for (_, body) in sim.world.bodies.iter_mut() {
             body.activation_mut().time_until_sleep = f32::MAX;
@@ -128,11 +131,10 @@ fn idle_foot_travel_in_the_pothole(sleeping: bool) -> f64 {
     let mut before = None;
     let mut worst: f64 = 0.0;
     for step in 0..2600 {
-        let t = step as f64 * 0.001;
         if step % 10 == 0 {
             sim.control_feet(0.01);
         }
-        sim.step(Some(&disturbance), t);
+        sim.step().unwrap_or_else(|e| panic!("{e}"));
         let at = sim.world.bodies[foot].translation();
         if step == 1900 {
             before = Some(at);

@@ -3,10 +3,10 @@
 //! centring spring (and its road-speed scaling) with its return, the lock that holds, and the
 //! steering ratio.
 
-use chauffeur_physics::cockpit::{CockpitWorld, WheelParams};
+use chauffeur_physics::cockpit::{WheelParams, WheelRig};
 
-fn world(params: WheelParams) -> CockpitWorld {
-    CockpitWorld::new(params)
+fn world(params: WheelParams) -> WheelRig {
+    WheelRig::new(params)
 }
 
 #[test]

@@ -16,9 +16,10 @@ pub use wheel::{Wheel, WheelParams};
 
 use rapier3d::prelude::*;
 
-/// The car body and the steering wheel alone in a Rapier world at 1 kHz: the wheel's own
-/// tests and characteristic (the whole cockpit with the robot is [`crate::sim::WheelSim`]).
-pub struct CockpitWorld {
+/// The car body and the steering wheel alone in a Rapier world at 1 kHz, no robot: the wheel's
+/// own tests and characteristic (the whole cockpit with the robot seated in it is
+/// [`crate::world::SeatedWorld`]).
+pub struct WheelRig {
     /// Rapier's sets and pipeline.
     pub world: PhysicsWorld,
     /// The car body every mechanism is hinged to.
@@ -27,15 +28,15 @@ pub struct CockpitWorld {
     pub wheel: Wheel,
 }
 
-impl CockpitWorld {
+impl WheelRig {
     /// A world with gravity along −z (the URDF convention: z up) at 1 kHz.
-    pub fn new(wheel: WheelParams) -> CockpitWorld {
+    pub fn new(wheel: WheelParams) -> WheelRig {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -9.81);
         world.integration_parameters.dt = 0.001;
         let car = world.insert_body(RigidBodyBuilder::fixed());
         let wheel = Wheel::insert(&mut world, car, wheel);
-        CockpitWorld { world, car, wheel }
+        WheelRig { world, car, wheel }
     }
 
     /// One step with a torque applied to the wheel about its column, N·m.

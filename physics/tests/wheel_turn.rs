@@ -1,17 +1,18 @@
 //! The wheel-turning run: both hands on the rim turn it back and forth and the wheel follows;
 //! the same inputs give the same state, bit for bit.
 
-use chauffeur_physics::sim::{run_wheel_sim, Limb, SimConfig, SimErrorKind};
+use chauffeur_physics::runs::{run_wheel_turn, WheelTurnConfig};
 use chauffeur_physics::testing::{compact_car, disturbance, reemc, seated};
+use chauffeur_physics::world::{Limb, WorldConfig, WorldErrorKind};
 
-fn run(seconds: f64) -> chauffeur_physics::sim::SimSummary {
+fn run(seconds: f64) -> chauffeur_physics::runs::WheelTurnSummary {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
-    let config = SimConfig {
+    let config = WheelTurnConfig {
         seconds,
-        ..SimConfig::default()
+        ..WheelTurnConfig::default()
     };
-    run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap_or_else(|e| panic!("{e}"))
+    run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
@@ -44,21 +45,24 @@ fn a_pothole_shakes_the_car_and_the_hands_hold_on() {
     let (robot, kinematics) = reemc();
     let run = |seed: u64| {
         let disturbance = disturbance("pothole", seed);
-        let config = SimConfig {
+        let config = WheelTurnConfig {
             seconds: 3.0,
-            disturbance: Some(disturbance),
-            ..SimConfig::default()
+            world: WorldConfig {
+                disturbance: Some(disturbance),
+                ..WorldConfig::default()
+            },
+            ..WheelTurnConfig::default()
         };
-        run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {})
+        run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {})
             .unwrap_or_else(|e| panic!("{e}"))
     };
-    let calm = run_wheel_sim(
+    let calm = run_wheel_turn(
         &cockpit,
         &robot,
         &kinematics,
-        &SimConfig {
+        &WheelTurnConfig {
             seconds: 3.0,
-            ..SimConfig::default()
+            ..WheelTurnConfig::default()
         },
         |_| {},
     )
@@ -88,14 +92,17 @@ fn a_grasp_slips_at_the_configured_grip_whatever_the_solver_iterations() {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
     let run = |iterations: usize, grip: f64| {
-        let config = SimConfig {
+        let config = WheelTurnConfig {
             seconds: 2.0,
-            grip_strength_n: grip,
-            slip_time_s: 0.02,
-            solver_iterations: iterations,
-            ..SimConfig::default()
+            world: WorldConfig {
+                grip_strength_n: grip,
+                slip_time_s: 0.02,
+                solver_iterations: iterations,
+                ..WorldConfig::default()
+            },
+            ..WheelTurnConfig::default()
         };
-        run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap()
+        run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap()
     };
     let mut sustained = Vec::new();
     for iterations in [2, 4] {
@@ -124,7 +131,7 @@ fn a_grasp_slips_at_the_configured_grip_whatever_the_solver_iterations() {
             "{iterations} it.: {first:?} with a {grip:.2} N grip"
         );
         // The slipped hand comes off its rim point by more than the grab's capture tolerance.
-        let slipped = weak.hands.iter().find(|h| h.hand == first.hand).unwrap();
+        let slipped = weak.hands.iter().find(|h| h.side == first.side).unwrap();
         assert!(slipped.end_gap_m > 0.01, "{iterations} it.: {slipped:?}");
         println!("{iterations} it.: sustained {strongest:.2} N, {first:?}, {slipped:?}");
         sustained.push(strongest);
@@ -139,13 +146,14 @@ fn a_grasp_slips_at_the_configured_grip_whatever_the_solver_iterations() {
 
 #[test]
 fn an_exploding_body_stops_the_run_naming_it() {
-    let mut sim = seated(&SimConfig::default());
-    sim.physics_step();
-    assert_eq!(sim.check_stable(0.001), Ok(()));
+    let mut sim = seated(&WorldConfig::default());
+    assert_eq!(sim.step(), Ok(Vec::new()));
+    assert_eq!(sim.step(), Ok(Vec::new()));
+    assert_eq!(sim.t(), 0.002);
     let handbrake = sim.handbrake.body();
     sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::new(0.0, 500.0, 0.0), true);
-    let error = sim.check_stable(0.002).unwrap_err();
-    assert_eq!(error.kind(), SimErrorKind::Unstable);
+    let error = sim.check_stable().unwrap_err();
+    assert_eq!(error.kind(), WorldErrorKind::Unstable);
     assert_eq!(error.body(), Some("handbrake"));
     assert_eq!(error.time_s(), Some(0.002));
     let state = &sim.world.bodies[handbrake];
@@ -165,8 +173,8 @@ fn an_exploding_body_stops_the_run_naming_it() {
     let knee = sim.body.link("leg_left_4_link").unwrap();
     sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::ZERO, true);
     sim.world.bodies[knee].set_linvel(rapier3d::prelude::Vector::new(f32::NAN, 0.0, 0.0), true);
-    let error = sim.check_stable(0.002).unwrap_err();
-    assert_eq!(error.kind(), SimErrorKind::Unstable);
+    let error = sim.check_stable().unwrap_err();
+    assert_eq!(error.kind(), WorldErrorKind::Unstable);
     assert_eq!(error.body(), Some("leg_left_4_link"));
     assert!(error.linear_velocity_mps().unwrap().x.is_nan(), "{error}");
 }
@@ -176,11 +184,15 @@ fn a_pedal_out_of_the_feet_reach_is_an_error_naming_the_foot() {
     let mut cockpit = compact_car();
     cockpit.clutch.pivot_m = [1.6, 0.15, -0.36];
     let (robot, kinematics) = reemc();
-    let error =
-        chauffeur_physics::sim::WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
-            .err()
-            .expect("the clutch is out of reach");
-    assert_eq!(error.kind(), SimErrorKind::Unreachable);
+    let error = chauffeur_physics::world::SeatedWorld::new(
+        &cockpit,
+        &robot,
+        &kinematics,
+        &WorldConfig::default(),
+    )
+    .err()
+    .expect("the clutch is out of reach");
+    assert_eq!(error.kind(), WorldErrorKind::Unreachable);
     assert_eq!(error.limb(), Some(Limb::LeftFoot));
     // The sole is sent over the clutch's pad, under its pivot moved to 1.6 m forward (the
     // target measured at x = 1.388 m): far beyond the leg, whose best pose stays 0.7545 m short.
@@ -210,11 +222,15 @@ fn a_robot_without_a_limb_the_cockpit_needs_is_an_error_naming_it() {
         !["leg_left_5_link", "leg_left_6_link", "left_sole_link"].contains(&l.name.as_str())
     });
     let kinematics = chauffeur_physics::robot::Kinematics::from_robot(&robot).unwrap();
-    let error =
-        chauffeur_physics::sim::WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
-            .err()
-            .expect("no left foot");
-    assert_eq!(error.kind(), SimErrorKind::MissingLink);
+    let error = chauffeur_physics::world::SeatedWorld::new(
+        &cockpit,
+        &robot,
+        &kinematics,
+        &WorldConfig::default(),
+    )
+    .err()
+    .expect("no left foot");
+    assert_eq!(error.kind(), WorldErrorKind::MissingLink);
     assert_eq!(error.link(), Some("left_sole_link"));
     assert_eq!(error.to_string(), "no link `left_sole_link` in the robot");
 }
@@ -225,16 +241,19 @@ fn feet_holding_pedals_on_a_rough_road_are_deterministic_and_hold() {
     let (robot, kinematics) = reemc();
     let run = || {
         let disturbance = disturbance("road_class_c", 5);
-        let config = SimConfig {
+        let config = WheelTurnConfig {
             seconds: 2.5,
-            disturbance: Some(disturbance),
+            world: WorldConfig {
+                disturbance: Some(disturbance),
+                ..WorldConfig::default()
+            },
             pedals: vec![
                 (chauffeur_physics::cockpit::PedalKind::Brake, 0.4),
                 (chauffeur_physics::cockpit::PedalKind::Clutch, 0.6),
             ],
-            ..SimConfig::default()
+            ..WheelTurnConfig::default()
         };
-        run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap()
+        run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {}).unwrap()
     };
     let (a, b) = (run(), run());
     assert_eq!(a.state_hash, b.state_hash);
@@ -249,7 +268,7 @@ fn feet_holding_pedals_on_a_rough_road_are_deterministic_and_hold() {
 
 #[test]
 fn a_ball_joint_reads_the_weight_it_holds_at_any_solver_iteration_count() {
-    use chauffeur_physics::sim::{impulse_joint_force, substep_dt};
+    use chauffeur_physics::world::{impulse_joint_force, substep_dt};
     use rapier3d::prelude::*;
     // A 2 kg mass hanging 0.3 m below a ball joint to the car, at rest: the joint holds its
     // weight, 19.62 N up, whatever the solver iterations (here the substeps: no body asks for

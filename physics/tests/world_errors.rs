@@ -3,21 +3,24 @@
 
 use chauffeur_physics::cockpit::PedalKind;
 use chauffeur_physics::robot::RobotError;
-use chauffeur_physics::sim::{run_wheel_sim, Limb, SimConfig, SimErrorKind, WheelSim};
+use chauffeur_physics::runs::{run_wheel_turn, WheelTurnConfig};
 use chauffeur_physics::testing::{compact_car, reemc};
+use chauffeur_physics::world::{
+    GraspErrorKind, Limb, SeatedWorld, Side, WorldConfig, WorldErrorKind,
+};
 
 #[test]
 fn one_foot_asked_to_hold_two_pedals_is_refused_naming_both() {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
-    let config = SimConfig {
+    let config = WheelTurnConfig {
         seconds: 0.1,
         pedals: vec![(PedalKind::Accelerator, 0.3), (PedalKind::Brake, 0.5)],
-        ..SimConfig::default()
+        ..WheelTurnConfig::default()
     };
-    let error = run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {})
+    let error = run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {})
         .expect_err("the right foot works both");
-    assert_eq!(error.kind(), SimErrorKind::FootOnTwoPedals);
+    assert_eq!(error.kind(), WorldErrorKind::FootOnTwoPedals);
     assert_eq!(error.limb(), Some(Limb::RightFoot));
     assert_eq!(
         error.pedals(),
@@ -47,10 +50,10 @@ fn a_robot_body_without_a_palm_is_a_missing_link() {
     }
     robot.links.retain(|l| !gone.contains(&l.name));
     robot.joints.retain(|j| !gone.contains(&j.child.link));
-    let error = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+    let error = SeatedWorld::new(&cockpit, &robot, &kinematics, &WorldConfig::default())
         .err()
         .expect("no left palm");
-    assert_eq!(error.kind(), SimErrorKind::MissingLink);
+    assert_eq!(error.kind(), WorldErrorKind::MissingLink);
     assert_eq!(error.link(), Some("hand_left_palm_link"));
     assert_eq!(error.joint(), None);
     assert_eq!(error.to_string(), "the robot has no `hand_left_palm_link`");
@@ -65,10 +68,10 @@ fn a_torso_joint_to_lock_that_the_robot_lacks_cannot_seat_it() {
             joint.name = "torso_yaw_joint".to_string();
         }
     }
-    let error = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+    let error = SeatedWorld::new(&cockpit, &robot, &kinematics, &WorldConfig::default())
         .err()
         .expect("the torso is locked by name");
-    assert_eq!(error.kind(), SimErrorKind::CannotSeat);
+    assert_eq!(error.kind(), WorldErrorKind::CannotSeat);
     assert_eq!(
         error.robot_error(),
         Some(&RobotError::NoJointToLock {
@@ -85,13 +88,13 @@ fn a_torso_joint_to_lock_that_the_robot_lacks_cannot_seat_it() {
 fn a_kind_has_only_its_own_details() {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
-    let config = SimConfig {
+    let config = WheelTurnConfig {
         pedals: vec![(PedalKind::Clutch, 0.3), (PedalKind::Clutch, 0.5)],
-        ..SimConfig::default()
+        ..WheelTurnConfig::default()
     };
-    let error = run_wheel_sim(&cockpit, &robot, &kinematics, &config, |_| {})
+    let error = run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {})
         .expect_err("the left foot cannot hold the clutch twice");
-    assert_eq!(error.kind(), SimErrorKind::FootOnTwoPedals);
+    assert_eq!(error.kind(), WorldErrorKind::FootOnTwoPedals);
     assert_eq!(error.limb(), Some(Limb::LeftFoot));
     assert_eq!(
         error.to_string(),
@@ -121,10 +124,10 @@ fn a_chain_whose_first_joint_the_robot_lacks_is_a_missing_joint() {
         }
     }
     let kinematics = chauffeur_physics::robot::Kinematics::from_robot(&robot).unwrap();
-    let error = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+    let error = SeatedWorld::new(&cockpit, &robot, &kinematics, &WorldConfig::default())
         .err()
         .expect("no `arm_left_1_joint`");
-    assert_eq!(error.kind(), SimErrorKind::MissingJoint);
+    assert_eq!(error.kind(), WorldErrorKind::MissingJoint);
     assert_eq!(error.joint(), Some("arm_left_1_joint"));
     assert_eq!(error.link(), Some("hand_left_grasping_frame"));
     assert_eq!(
@@ -139,7 +142,7 @@ fn a_hand_placed_off_its_grab_point_is_refused_with_the_gap() {
     let (robot, _) = reemc();
     // The IK solves on kinematics whose left grasping frame is 5 cm further along the palm than
     // the body's grasp point: the solved hand puts that frame on the rim, and the body's grasp
-    // point ends 5 cm from it, beyond the 1 cm a grab takes up.
+    // point ends 5 cm from it, beyond the 1 cm a grasp takes up.
     let mut shifted = robot.clone();
     for joint in shifted.joints.iter_mut() {
         if joint.name == "hand_left_grasping_fixed_joint" {
@@ -147,19 +150,42 @@ fn a_hand_placed_off_its_grab_point_is_refused_with_the_gap() {
         }
     }
     let kinematics = chauffeur_physics::robot::Kinematics::from_robot(&shifted).unwrap();
-    let error = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
-        .err()
-        .expect("the left hand is off its grab point");
-    assert_eq!(error.kind(), SimErrorKind::GrabTooFar);
-    assert_eq!(error.limb(), Some(Limb::LeftHand));
+    let mut world = SeatedWorld::new(&cockpit, &robot, &kinematics, &WorldConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    let left = SeatedWorld::seated_rim_angle(Side::Left);
+    let error = world
+        .grasp(Side::Left, left)
+        .expect_err("the left hand is off its grab point");
+    assert_eq!(error.kind(), GraspErrorKind::TooFar);
+    assert_eq!(error.side(), Side::Left);
     let gap = error.gap_m().unwrap();
     assert!((gap - 0.05).abs() < 2e-3, "{error}");
+    let point = world.rim_point(left);
+    assert_eq!(error.point_m(), Some([point.x, point.y, point.z]));
     assert_eq!(
         error.to_string(),
         format!(
-            "the left hand is {gap:.4} m from its grab point, beyond the capture tolerance of \
-             0.01 m"
+            "the left hand is {gap:.4} m from its grab point on the rim at 90.0° ({:.3}, {:.3}, \
+             {:.3}) m, beyond the capture tolerance of 0.01 m",
+            point.x, point.y, point.z
         )
+    );
+    assert!(!world.is_grasping(Side::Left));
+    // The run that grasps there stops with the same error, as a world error of its kind.
+    let error = run_wheel_turn(
+        &cockpit,
+        &robot,
+        &kinematics,
+        &WheelTurnConfig::default(),
+        |_| {},
+    )
+    .expect_err("the run grasps with the left hand first");
+    assert_eq!(error.kind(), WorldErrorKind::Grasp);
+    assert_eq!(error.limb(), Some(Limb::LeftHand));
+    assert_eq!(error.gap_m(), Some(gap));
+    assert_eq!(
+        error.grasp_error().map(|e| e.to_string()),
+        Some(error.to_string())
     );
 }
 
@@ -168,10 +194,10 @@ fn a_wheel_out_of_the_hands_reach_is_unreachable_naming_the_hand() {
     let mut cockpit = compact_car();
     cockpit.wheel.centre_m[0] += 1.0;
     let (robot, kinematics) = reemc();
-    let error = WheelSim::new(&cockpit, &robot, &kinematics, &SimConfig::default())
+    let error = SeatedWorld::new(&cockpit, &robot, &kinematics, &WorldConfig::default())
         .err()
         .expect("the wheel is a metre beyond the hands");
-    assert_eq!(error.kind(), SimErrorKind::Unreachable);
+    assert_eq!(error.kind(), WorldErrorKind::Unreachable);
     assert_eq!(error.limb(), Some(Limb::LeftHand));
     let target = error.target_m().unwrap();
     // The left grab point is at 9 o'clock: on the wheel's centre line, the rim's radius left.

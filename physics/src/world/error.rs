@@ -1,0 +1,399 @@
+//! What can go wrong in a seated world: [`WorldError`] (the world cannot be set up, a step
+//! went unstable, a run was given holds it cannot do), opaque, with a [`WorldErrorKind`] and
+//! accessors for each kind's details; and [`GraspError`], a hand that cannot take the rim.
+//!
+//! Only the errors; what raises them is [`crate::world`] and [`crate::runs`].
+
+use super::{Limb, Side};
+use crate::cockpit::PedalKind;
+use crate::robot::{ChainError, RobotError, Unreachable};
+use rapier3d::na::Vector3 as NaVector;
+use rapier3d::prelude::Vector;
+
+/// What kind of thing stopped a run (see [`WorldError::kind`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum WorldErrorKind {
+    /// A body's state is not finite, or it moves faster than anything in a cockpit can (50 m/s,
+    /// 200 rad/s): an unstable step. Details: [`WorldError::body`], [`WorldError::time_s`],
+    /// [`WorldError::position_m`], [`WorldError::linear_velocity_mps`],
+    /// [`WorldError::angular_velocity_rad_s`].
+    Unstable,
+    /// A limb's target (a hand's grab point on the rim, a foot's pedal pad) is beyond its
+    /// reach within the joint limits. Details: [`WorldError::limb`], [`WorldError::target_m`],
+    /// [`WorldError::residual_m`].
+    Unreachable,
+    /// A hand a run grasps the rim with could not take it (see [`GraspError`]). Details:
+    /// [`WorldError::grasp_error`], [`WorldError::limb`], [`WorldError::gap_m`].
+    Grasp,
+    /// The robot has no link the cockpit needs (a sole, a palm, a grasping frame). Details:
+    /// [`WorldError::link`].
+    MissingLink,
+    /// A joint the cockpit needs is not above the link it must move (a limb's chain is broken).
+    /// Details: [`WorldError::joint`], [`WorldError::link`].
+    MissingJoint,
+    /// The robot could not be put into the world (a joint to lock it does not have or that is
+    /// not revolute, a tree that is not one). Details: [`WorldError::robot_error`].
+    CannotSeat,
+    /// Two pedals held by the one foot that works both. Details: [`WorldError::limb`],
+    /// [`WorldError::pedals`].
+    FootOnTwoPedals,
+}
+
+/// Why a run could not be done: an opaque error with a [`kind`](WorldError::kind) and accessors
+/// for the details of that kind (each `None` for the other kinds); `Display` says it in a
+/// sentence with when and where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldError {
+    detail: Box<Detail>,
+}
+
+/// What each kind of error holds (what [`WorldError`]'s accessors read).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) enum Detail {
+    Unstable {
+        body: String,
+        time_s: f64,
+        position: Vector,
+        linvel: Vector,
+        angvel: Vector,
+    },
+    Unreachable {
+        limb: Limb,
+        target: NaVector<f64>,
+        ik: Unreachable,
+    },
+    Grasp(GraspError),
+    /// A link the robot body (not its kinematics) lacks.
+    NoBodyLink {
+        link: String,
+    },
+    Chain(ChainError),
+    CannotSeat {
+        reason: RobotError,
+    },
+    FootOnTwoPedals {
+        limb: Limb,
+        first: PedalKind,
+        second: PedalKind,
+    },
+}
+
+impl WorldError {
+    pub(super) fn new(detail: Detail) -> WorldError {
+        WorldError {
+            detail: Box::new(detail),
+        }
+    }
+
+    /// Two pedals given to the one foot that works both (`first` before `second`).
+    pub(crate) fn foot_on_two_pedals(
+        limb: Limb,
+        first: PedalKind,
+        second: PedalKind,
+    ) -> WorldError {
+        WorldError::new(Detail::FootOnTwoPedals {
+            limb,
+            first,
+            second,
+        })
+    }
+
+    /// What kind of error this is.
+    pub fn kind(&self) -> WorldErrorKind {
+        match &*self.detail {
+            Detail::Unstable { .. } => WorldErrorKind::Unstable,
+            Detail::Unreachable { .. } => WorldErrorKind::Unreachable,
+            Detail::Grasp(_) => WorldErrorKind::Grasp,
+            Detail::NoBodyLink { .. } | Detail::Chain(ChainError::NoLink { .. }) => {
+                WorldErrorKind::MissingLink
+            }
+            Detail::Chain(ChainError::NotAbove { .. }) => WorldErrorKind::MissingJoint,
+            Detail::CannotSeat { .. } => WorldErrorKind::CannotSeat,
+            Detail::FootOnTwoPedals { .. } => WorldErrorKind::FootOnTwoPedals,
+        }
+    }
+
+    /// [`Unstable`](WorldErrorKind::Unstable): the body's name (a robot link or a mechanism, as
+    /// [`SeatedWorld::body_name`](super::SeatedWorld::body_name) gives it).
+    pub fn body(&self) -> Option<&str> {
+        match &*self.detail {
+            Detail::Unstable { body, .. } => Some(body),
+            _ => None,
+        }
+    }
+
+    /// [`Unstable`](WorldErrorKind::Unstable): the time reached, s.
+    pub fn time_s(&self) -> Option<f64> {
+        match &*self.detail {
+            Detail::Unstable { time_s, .. } => Some(*time_s),
+            _ => None,
+        }
+    }
+
+    /// [`Unstable`](WorldErrorKind::Unstable): where the body is, m (world frame).
+    pub fn position_m(&self) -> Option<Vector> {
+        match &*self.detail {
+            Detail::Unstable { position, .. } => Some(*position),
+            _ => None,
+        }
+    }
+
+    /// [`Unstable`](WorldErrorKind::Unstable): the body's linear velocity, m/s.
+    pub fn linear_velocity_mps(&self) -> Option<Vector> {
+        match &*self.detail {
+            Detail::Unstable { linvel, .. } => Some(*linvel),
+            _ => None,
+        }
+    }
+
+    /// [`Unstable`](WorldErrorKind::Unstable): the body's angular velocity, rad/s.
+    pub fn angular_velocity_rad_s(&self) -> Option<Vector> {
+        match &*self.detail {
+            Detail::Unstable { angvel, .. } => Some(*angvel),
+            _ => None,
+        }
+    }
+
+    /// [`Unreachable`](WorldErrorKind::Unreachable), [`Grasp`](WorldErrorKind::Grasp),
+    /// [`FootOnTwoPedals`](WorldErrorKind::FootOnTwoPedals): the limb.
+    pub fn limb(&self) -> Option<Limb> {
+        match &*self.detail {
+            Detail::Unreachable { limb, .. } | Detail::FootOnTwoPedals { limb, .. } => Some(*limb),
+            Detail::Grasp(error) => Some(Limb::hand(error.side)),
+            _ => None,
+        }
+    }
+
+    /// [`Unreachable`](WorldErrorKind::Unreachable): the target the limb could not reach, m, in
+    /// the car frame (a hand's grab point on the rim; the point a foot's sole is sent to over
+    /// its pedal's pad).
+    pub fn target_m(&self) -> Option<[f64; 3]> {
+        match &*self.detail {
+            Detail::Unreachable { target, .. } => Some([target.x, target.y, target.z]),
+            _ => None,
+        }
+    }
+
+    /// [`Unreachable`](WorldErrorKind::Unreachable): how far from the target the best pose
+    /// within the joint limits leaves the limb, m.
+    pub fn residual_m(&self) -> Option<f64> {
+        match &*self.detail {
+            Detail::Unreachable { ik, .. } => Some(ik.best.residual_m),
+            _ => None,
+        }
+    }
+
+    /// [`Grasp`](WorldErrorKind::Grasp): how far the hand's grasping point is from its
+    /// grab point, m.
+    pub fn gap_m(&self) -> Option<f64> {
+        match &*self.detail {
+            Detail::Grasp(error) => error.gap_m(),
+            _ => None,
+        }
+    }
+
+    /// [`Grasp`](WorldErrorKind::Grasp): why the hand could not take the rim.
+    pub fn grasp_error(&self) -> Option<&GraspError> {
+        match &*self.detail {
+            Detail::Grasp(error) => Some(error),
+            _ => None,
+        }
+    }
+
+    /// [`MissingLink`](WorldErrorKind::MissingLink), [`MissingJoint`](WorldErrorKind::MissingJoint):
+    /// the link.
+    pub fn link(&self) -> Option<&str> {
+        match &*self.detail {
+            Detail::NoBodyLink { link }
+            | Detail::Chain(ChainError::NoLink { link })
+            | Detail::Chain(ChainError::NotAbove { link, .. }) => Some(link),
+            _ => None,
+        }
+    }
+
+    /// [`MissingJoint`](WorldErrorKind::MissingJoint): the joint that is not above the link.
+    pub fn joint(&self) -> Option<&str> {
+        match &*self.detail {
+            Detail::Chain(ChainError::NotAbove { joint, .. }) => Some(joint),
+            _ => None,
+        }
+    }
+
+    /// [`CannotSeat`](WorldErrorKind::CannotSeat): what was wrong with the robot.
+    pub fn robot_error(&self) -> Option<&RobotError> {
+        match &*self.detail {
+            Detail::CannotSeat { reason } => Some(reason),
+            _ => None,
+        }
+    }
+
+    /// [`FootOnTwoPedals`](WorldErrorKind::FootOnTwoPedals): the two pedals, in the order given.
+    pub fn pedals(&self) -> Option<(PedalKind, PedalKind)> {
+        match &*self.detail {
+            Detail::FootOnTwoPedals { first, second, .. } => Some((*first, *second)),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for WorldError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &*self.detail {
+            Detail::Unstable {
+                body,
+                time_s,
+                position,
+                linvel,
+                angvel,
+            } => write!(
+                f,
+                "unstable at t = {time_s:.3} s: the {body} is at {position:?} m moving at \
+                 {linvel:?} m/s, {angvel:?} rad/s; consider more solver iterations \
+                 (--solver-iterations)"
+            ),
+            Detail::Unreachable { limb, target, ik } => match limb {
+                Limb::LeftHand | Limb::RightHand => write!(
+                    f,
+                    "the {limb} cannot reach its grab point on the rim at {target:?}: {ik}"
+                ),
+                Limb::LeftFoot | Limb::RightFoot => {
+                    write!(
+                        f,
+                        "the {limb} cannot reach its pedal's pad at {target:?}: {ik}"
+                    )
+                }
+            },
+            Detail::Grasp(error) => write!(f, "{error}"),
+            Detail::NoBodyLink { link } => write!(f, "the robot has no `{link}`"),
+            Detail::Chain(error) => write!(f, "{error}"),
+            Detail::CannotSeat { reason } => write!(f, "cannot seat the robot: {reason}"),
+            Detail::FootOnTwoPedals {
+                limb,
+                first,
+                second,
+            } => write!(
+                f,
+                "the {limb} cannot hold both the {} and the {}",
+                first.name(),
+                second.name()
+            ),
+        }
+    }
+}
+
+impl std::error::Error for WorldError {}
+
+impl From<GraspError> for WorldError {
+    fn from(error: GraspError) -> WorldError {
+        WorldError::new(Detail::Grasp(error))
+    }
+}
+
+/// How far a hand's grasping point may be from the rim point it grasps, m.
+///
+/// The grasp is a ball joint made at once, and Rapier's joint solver pulls a gap shut within a
+/// few steps: the farther apart, the harder the pull. 1 cm is what a hand placed by IK onto
+/// the rim and holding there misses it by many times over (a settled hand is within 0.1 mm);
+/// a grasp made 1 cm off measures a peak force well under the 150 N grip (see the `hands`
+/// test), so a capture never breaks the grasp it makes.
+pub const GRAB_CAPTURE_M: f64 = 0.01;
+
+/// Why a hand could not grasp the rim (see [`SeatedWorld::grasp`](super::SeatedWorld::grasp)):
+/// opaque, with a [`GraspErrorKind`] and accessors; `Display` says it in a sentence naming the
+/// hand, the point and the distance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspError {
+    side: Side,
+    kind: GraspErrorKind,
+    rim_angle_rad: f64,
+    /// The rim point asked for, car frame, m (not finite for a rim angle that is not).
+    point_m: [f64; 3],
+    /// How far the hand's grasping point is from it, m.
+    gap_m: f64,
+}
+
+/// What kind of thing stopped a grasp (see [`GraspError::kind`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum GraspErrorKind {
+    /// The hand's grasping point is farther from the rim point than [`GRAB_CAPTURE_M`].
+    TooFar,
+    /// The hand already holds the rim (release it first).
+    AlreadyHolding,
+    /// The rim angle is not a finite number.
+    AngleNotFinite,
+}
+
+impl GraspError {
+    pub(super) fn new(
+        side: Side,
+        kind: GraspErrorKind,
+        rim_angle_rad: f64,
+        point: NaVector<f64>,
+        gap_m: f64,
+    ) -> GraspError {
+        GraspError {
+            side,
+            kind,
+            rim_angle_rad,
+            point_m: [point.x, point.y, point.z],
+            gap_m,
+        }
+    }
+
+    /// What kind of error this is.
+    pub fn kind(&self) -> GraspErrorKind {
+        self.kind
+    }
+
+    /// Which hand.
+    pub fn side(&self) -> Side {
+        self.side
+    }
+
+    /// The rim angle asked for, rad from the top, positive left, as the driver sees it.
+    pub fn rim_angle_rad(&self) -> f64 {
+        self.rim_angle_rad
+    }
+
+    /// [`TooFar`](GraspErrorKind::TooFar), [`AlreadyHolding`](GraspErrorKind::AlreadyHolding):
+    /// the rim point asked for, car frame, m.
+    pub fn point_m(&self) -> Option<[f64; 3]> {
+        (self.kind != GraspErrorKind::AngleNotFinite).then_some(self.point_m)
+    }
+
+    /// [`TooFar`](GraspErrorKind::TooFar), [`AlreadyHolding`](GraspErrorKind::AlreadyHolding):
+    /// how far the hand's grasping point is from that point, m.
+    pub fn gap_m(&self) -> Option<f64> {
+        (self.kind != GraspErrorKind::AngleNotFinite).then_some(self.gap_m)
+    }
+}
+
+impl std::fmt::Display for GraspError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let hand = Limb::hand(self.side);
+        let [x, y, z] = self.point_m;
+        let angle_deg = self.rim_angle_rad.to_degrees();
+        match self.kind {
+            GraspErrorKind::TooFar => write!(
+                f,
+                "the {hand} is {:.4} m from its grab point on the rim at {angle_deg:.1}° \
+                 ({x:.3}, {y:.3}, {z:.3}) m, beyond the capture tolerance of {GRAB_CAPTURE_M} m",
+                self.gap_m
+            ),
+            GraspErrorKind::AlreadyHolding => write!(
+                f,
+                "the {hand} cannot grasp the rim at {angle_deg:.1}° ({x:.3}, {y:.3}, {z:.3}) m: \
+                 it already holds it; release it first"
+            ),
+            GraspErrorKind::AngleNotFinite => write!(
+                f,
+                "the {hand} cannot grasp the rim at a rim angle of {} rad: expected a finite angle",
+                self.rim_angle_rad
+            ),
+        }
+    }
+}
+
+impl std::error::Error for GraspError {}

@@ -1,0 +1,368 @@
+//! The hands of the seated world, shaped like its feet: [`SeatedWorld::grasp`] and
+//! [`SeatedWorld::release`] a point of the rim, [`SeatedWorld::command_hand`] a task-space
+//! target, [`SeatedWorld::control_hands`] at the control rate (IK toward the targets, joint
+//! targets within the velocity limits). A grasp is a ball joint between the hand's grasping
+//! point and the rim (an impulse joint: two hands on one wheel close a kinematic loop), which
+//! breaks when the force through it stays above the grip for the slip time.
+//!
+//! Not here: where a hand should go (a run or an execution module decides), or what the hands
+//! read back (`reading.rs`).
+
+use super::error::{GraspError, GraspErrorKind, GRAB_CAPTURE_M};
+use super::{rim_point, step_toward, to_na, Detail, Limb, SeatedWorld, Side, Slip, WorldError};
+use crate::cockpit::CockpitConfig;
+use crate::robot::{
+    solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
+};
+use rapier3d::na::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as NaVector};
+use rapier3d::prelude::*;
+use std::collections::HashMap;
+
+/// The grasping point in the palm link's frame, m: where a grasp holds the rim (the URDF's
+/// grasping frame).
+pub(super) const GRASP_OFFSET: [f64; 3] = [0.13, 0.02, 0.0];
+
+/// Weight of a hand's orientation error in its IK for a [`HandTarget::Pose`], m/rad (as the
+/// sole's: a radian off counts as much as 0.3 m off).
+const HAND_ORIENTATION_WEIGHT: f64 = 0.3;
+
+/// The left arm's joints at the seated pose on the rim (the IK's warm start for both arms; the
+/// solve finds each arm's own).
+const ARM_ANCHOR: [f64; 7] = [0.344, 0.578, -0.366, 1.699, 0.077, -0.238, 0.023];
+
+/// Where each hand rests when the robot is seated, rad on the rim as the driver sees it: 9 and
+/// 3 o'clock.
+pub(super) fn seated_rim_angle(side: Side) -> f64 {
+    match side {
+        Side::Left => std::f64::consts::FRAC_PI_2,
+        Side::Right => -std::f64::consts::FRAC_PI_2,
+    }
+}
+
+/// Where a hand is sent, car frame: its grasping point's position alone, or its whole pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HandTarget {
+    /// The grasping point to a point, m; the hand's orientation is left to the IK (the least
+    /// joint motion that gets there).
+    Point(Point3<f64>),
+    /// The grasping frame to a pose (position, m, and orientation), the orientation error
+    /// weighted 0.3 m/rad against the position's.
+    Pose(Isometry3<f64>),
+}
+
+/// A hand's hold on the rim.
+pub(super) struct Grasp {
+    joint: ImpulseJointHandle,
+    /// The rim point held, rad on the rim at zero wheel angle (from the top, positive left).
+    on_wheel_rad: f64,
+    /// The first step of the present run of steps with the force above the grip.
+    over_since: Option<u64>,
+}
+
+/// A hand: its arm chain, its joint targets, its task-space target and its grasp.
+pub(super) struct Hand {
+    side: Side,
+    chain: Chain,
+    /// The joint targets sent last, chain order, rad.
+    q: Vec<f64>,
+    palm: RigidBodyHandle,
+    /// The bodies of the arm, woken when its targets move (an idle free arm falls asleep).
+    links: Vec<RigidBodyHandle>,
+    target: Option<HandTarget>,
+    grasp: Option<Grasp>,
+    /// The force through the grasp over the last step, N, on the hand, car frame (`None` when
+    /// it held nothing during that step).
+    force: Option<Vector>,
+}
+
+fn grasp_local() -> Vector {
+    Vector::new(
+        GRASP_OFFSET[0] as Real,
+        GRASP_OFFSET[1] as Real,
+        GRASP_OFFSET[2] as Real,
+    )
+}
+
+impl Hand {
+    /// The hand on `side` solved onto its seated rim point, its arm's joints put into
+    /// `posture`.
+    pub(super) fn seat(
+        side: Side,
+        cockpit: &CockpitConfig,
+        kinematics: &Kinematics,
+        posture: &mut HashMap<String, f64>,
+        pelvis_iso: &Isometry3<f64>,
+        body: &RobotBody,
+    ) -> Result<Hand, WorldError> {
+        let chain = kinematics
+            .chain(
+                &format!("arm_{side}_1_joint"),
+                &format!("hand_{side}_grasping_frame"),
+            )
+            .map_err(|e| WorldError::new(Detail::Chain(e)))?;
+        let target_car = rim_point(cockpit, seated_rim_angle(side));
+        let target = pelvis_iso.inverse()
+            * Isometry3::from_parts(Translation3::from(target_car), UnitQuaternion::identity());
+        let solution = solve(
+            kinematics,
+            &chain,
+            posture,
+            &target,
+            &ARM_ANCHOR,
+            &IkConfig::default(),
+        )
+        .map_err(|ik| {
+            WorldError::new(Detail::Unreachable {
+                limb: Limb::hand(side),
+                target: target_car,
+                ik,
+            })
+        })?;
+        for (name, q) in chain.joint_names().iter().zip(&solution.q) {
+            posture.insert(name.clone(), *q);
+        }
+        let palm_link = format!("hand_{side}_palm_link");
+        let palm = body
+            .link(&palm_link)
+            .ok_or_else(|| WorldError::new(Detail::NoBodyLink { link: palm_link }))?;
+        let links = (1..=7)
+            .filter_map(|i| body.link(&format!("arm_{side}_{i}_link")))
+            .chain([palm])
+            .collect();
+        Ok(Hand {
+            side,
+            chain,
+            q: solution.q,
+            palm,
+            links,
+            target: None,
+            grasp: None,
+            force: None,
+        })
+    }
+
+    pub(super) fn palm(&self) -> RigidBodyHandle {
+        self.palm
+    }
+
+    /// The rim point held, rad at zero wheel angle; `None` when free.
+    pub(super) fn held_on_wheel_rad(&self) -> Option<f64> {
+        self.grasp.as_ref().map(|g| g.on_wheel_rad)
+    }
+
+    pub(super) fn force(&self) -> Option<Vector> {
+        self.force
+    }
+}
+
+impl SeatedWorld {
+    /// The hand on `side`.
+    pub(super) fn hand(&self, side: Side) -> &Hand {
+        &self.hands[side.index()]
+    }
+
+    /// The hand's grasping point now, car frame, m (the palm's pose applied to the grasp
+    /// offset, in Rapier's `f32`).
+    pub(super) fn grasping_point(&self, side: Side) -> NaVector<f64> {
+        let palm = &self.world.bodies[self.hand(side).palm];
+        to_na(palm.position().transform_point(grasp_local()))
+    }
+
+    /// Grasps the rim with the hand on `side` at `rim_angle_rad` (from the top as the driver
+    /// sees it now, positive left): a ball joint from the hand's grasping point to that point of
+    /// the rim, which from then on moves with the wheel. The hand keeps its task-space target
+    /// (a holding hand is usually sent along the rim with the wheel; see
+    /// [`SeatedWorld::command_hand`]).
+    ///
+    /// Refused, naming the hand, the point and the distance, if the grasping point is farther
+    /// from the rim point than the capture tolerance ([`GRAB_CAPTURE_M`]); refused if the hand
+    /// already holds the rim or the angle is not finite.
+    pub fn grasp(&mut self, side: Side, rim_angle_rad: f64) -> Result<(), GraspError> {
+        let refuse = |kind, point, gap| GraspError::new(side, kind, rim_angle_rad, point, gap);
+        if !rim_angle_rad.is_finite() {
+            return Err(refuse(
+                GraspErrorKind::AngleNotFinite,
+                NaVector::repeat(f64::NAN),
+                f64::NAN,
+            ));
+        }
+        let rim = self.rim_point(rim_angle_rad);
+        let gap_m = (self.grasping_point(side) - rim).norm();
+        if self.hand(side).grasp.is_some() {
+            return Err(refuse(GraspErrorKind::AlreadyHolding, rim, gap_m));
+        }
+        if gap_m > GRAB_CAPTURE_M {
+            return Err(refuse(GraspErrorKind::TooFar, rim, gap_m));
+        }
+        let rim_f32 = Vector::new(rim.x as Real, rim.y as Real, rim.z as Real);
+        let wheel_local = self.world.bodies[self.wheel.body()]
+            .position()
+            .inverse_transform_point(rim_f32);
+        let joint = SphericalJointBuilder::new()
+            .local_anchor1(wheel_local)
+            .local_anchor2(grasp_local())
+            .contacts_enabled(false);
+        let palm = self.hand(side).palm;
+        let joint = self
+            .world
+            .insert_impulse_joint(self.wheel.body(), palm, joint);
+        let on_wheel_rad = rim_angle_rad - self.wheel.angle_rad();
+        let hand = &mut self.hands[side.index()];
+        hand.grasp = Some(Grasp {
+            joint,
+            on_wheel_rad,
+            over_since: None,
+        });
+        hand.force = None;
+        Ok(())
+    }
+
+    /// Lets go of the rim with the hand on `side` (nothing if it holds nothing): its grasp joint
+    /// is removed, and the hand goes where its target sends it.
+    pub fn release(&mut self, side: Side) {
+        let hand = &mut self.hands[side.index()];
+        hand.force = None;
+        if let Some(grasp) = hand.grasp.take() {
+            self.world.remove_impulse_joint(grasp.joint);
+            self.squeeze_n = None;
+        }
+    }
+
+    /// Sends the hand on `side` toward `target` (car frame). The hand moves at the next
+    /// [`SeatedWorld::control_hands`] and every one after, until another target is given.
+    pub fn command_hand(&mut self, side: Side, target: HandTarget) {
+        self.hands[side.index()].target = Some(target);
+    }
+
+    /// Moves each hand that has a target toward it, by IK (the grasping point, and its frame for
+    /// a [`HandTarget::Pose`]) from the last joint targets, each joint target moved by at most
+    /// its velocity limit over `period_s`; returns the largest IK position residual, m (0 when
+    /// no hand has a target). A target out of reach sends the hand to the best pose within the
+    /// joint limits. Call at the control rate.
+    pub fn control_hands(&mut self, period_s: f64) -> f64 {
+        let point_ik = IkConfig::default();
+        let pose_ik = IkConfig {
+            orientation_weight: HAND_ORIENTATION_WEIGHT,
+            ..IkConfig::default()
+        };
+        let mut worst: f64 = 0.0;
+        let mut targets = HashMap::new();
+        for hand in self.hands.iter_mut() {
+            let Some(target) = hand.target else {
+                continue;
+            };
+            let (target_car, config) = match target {
+                HandTarget::Point(point) => (
+                    Isometry3::from_parts(
+                        Translation3::from(point.coords),
+                        UnitQuaternion::identity(),
+                    ),
+                    &point_ik,
+                ),
+                HandTarget::Pose(pose) => (pose, &pose_ik),
+            };
+            let target = self.pelvis_iso.inverse() * target_car;
+            let solution = match solve(
+                &self.kinematics,
+                &hand.chain,
+                &self.posture,
+                &target,
+                &hand.q,
+                config,
+            ) {
+                Ok(solution) => solution,
+                Err(unreachable) => unreachable.best,
+            };
+            worst = worst.max(solution.residual_m);
+            let moved = step_toward(
+                &self.body,
+                &hand.chain,
+                &mut hand.q,
+                &solution.q,
+                period_s,
+                &mut targets,
+            );
+            // A held hand moves with the wheel, which keeps it awake; a free one at rest falls
+            // asleep and would not feel its new targets.
+            if moved && hand.grasp.is_none() {
+                for &link in &hand.links {
+                    self.world.bodies[link].wake_up(true);
+                }
+            }
+        }
+        if !targets.is_empty() {
+            self.body.set_targets(
+                &mut self.world,
+                &targets,
+                DEFAULT_STIFFNESS,
+                DEFAULT_DAMPING,
+            );
+        }
+        worst
+    }
+
+    /// After a step (from time `t`): each held grasp's force read, and the grasps broken whose
+    /// force stayed above the grip for the slip time; then the squeeze between the hands.
+    pub(super) fn read_grasps(&mut self, t: f64) -> Vec<Slip> {
+        let step = self.steps;
+        let mut slips = Vec::new();
+        for hand in self.hands.iter_mut() {
+            let Some(grasp) = hand.grasp.as_mut() else {
+                hand.force = None;
+                continue;
+            };
+            let Some(joint) = self.world.impulse_joints.get(grasp.joint) else {
+                hand.force = None;
+                continue;
+            };
+            let force = super::impulse_joint_force(&self.world, joint, self.substep_s);
+            hand.force = Some(force);
+            let magnitude = force.length() as f64;
+            if magnitude > self.grip_strength_n {
+                // Over for the slip time: over at `since` and every step to `since + slip_time`.
+                let since = *grasp.over_since.get_or_insert(step);
+                if step + 1 - since >= self.slip_steps {
+                    self.world.remove_impulse_joint(grasp.joint);
+                    // Keeps the force of this step for the squeeze and the readings.
+                    let on_wheel_rad = grasp.on_wheel_rad;
+                    hand.grasp = None;
+                    slips.push((hand.side, on_wheel_rad, magnitude));
+                }
+            } else {
+                grasp.over_since = None;
+            }
+        }
+        self.squeeze_n = self.squeeze(&slips);
+        slips
+            .into_iter()
+            .map(|(side, _, force_n)| Slip {
+                time_s: t,
+                side,
+                force_n,
+            })
+            .collect()
+    }
+
+    /// The internal force between the hands through the rim over the last step, N: half the
+    /// difference of their grasp forces along the line between their rim points (`None`
+    /// unless both held the rim during the step). `slipped` are the grasps that broke at its
+    /// end, with their rim points.
+    fn squeeze(&self, slipped: &[(Side, f64, f64)]) -> Option<f64> {
+        let held = |side: Side| {
+            let hand = self.hand(side);
+            let on_wheel = hand.held_on_wheel_rad().or_else(|| {
+                slipped
+                    .iter()
+                    .find(|(s, _, _)| *s == side)
+                    .map(|&(_, angle, _)| angle)
+            })?;
+            Some((on_wheel, hand.force?))
+        };
+        let ((a1, f1), (a2, f2)) = (held(Side::Left)?, held(Side::Right)?);
+        let p1 = rim_point(&self.cockpit, a1 + self.wheel.angle_rad());
+        let p2 = rim_point(&self.cockpit, a2 + self.wheel.angle_rad());
+        let u = (p2 - p1).normalize();
+        let u = Vector::new(u.x as Real, u.y as Real, u.z as Real);
+        Some(0.5 * ((f1 - f2).dot(u) as f64).abs())
+    }
+}
