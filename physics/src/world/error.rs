@@ -290,13 +290,12 @@ impl From<GraspError> for WorldError {
     }
 }
 
-/// How far a hand's grasping point may be from the rim point it grasps, m.
-///
-/// The grasp is a ball joint made at once, and Rapier's joint solver pulls a gap shut within a
-/// few steps: the farther apart, the harder the pull. 1 cm is what a hand placed by IK onto
-/// the rim and holding there misses it by many times over (a settled hand is within 0.1 mm);
-/// a grasp made 1 cm off measures a peak force well under the 150 N grip (see the `hands`
-/// test), so a capture never breaks the grasp it makes.
+/// How far a hand's grasping point may be from the rim point it grasps, m: 1 cm, under the
+/// rim tube's 1.5 cm radius, so that a hand within it has the rim inside its closing fingers
+/// (beyond it, they would close beside the rim). The grasp joint is made closed, holding the
+/// rim point where the palm is, so a capture pulls nothing shut (measured: 0.6 N peak for a
+/// grasp 9 mm off, in the `hands` test); a free hand sent to a rim point gets within 3 mm of it
+/// in 3 s (the same test).
 pub const GRAB_CAPTURE_M: f64 = 0.01;
 
 /// Why a hand could not grasp the rim (see [`SeatedWorld::grasp`](super::SeatedWorld::grasp)):

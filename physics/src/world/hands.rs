@@ -22,9 +22,26 @@ use std::collections::HashMap;
 /// grasping frame).
 pub(super) const GRASP_OFFSET: [f64; 3] = [0.13, 0.02, 0.0];
 
+/// The largest gap a grasp closes at the hand's grasping frame itself, m (a larger one is
+/// held where the palm is): 10 µm, three times the 3 µm that placing a seated hand on the rim
+/// by IK leaves (Rapier's `f32`), and about a thousandth of the gap that pulled 8.7 kN (so,
+/// linearly, about 10 N for one substep; computed, not measured).
+const GRASP_SNAP_M: f64 = 1e-5;
+
 /// Weight of a hand's orientation error in its IK for a [`HandTarget::Pose`], m/rad (as the
 /// sole's: a radian off counts as much as 0.3 m off).
 const HAND_ORIENTATION_WEIGHT: f64 = 0.3;
+
+/// How much of a free hand's position error is added to its bias per control period: the
+/// motors' stiffness leaves a hand held out in the air a few centimetres under its target
+/// (measured: 2.8 cm at the rim's height), beyond the capture tolerance.
+const HAND_INTEGRAL: f64 = 0.02;
+/// The largest bias, m.
+const HAND_BIAS_MAX_M: f64 = 0.06;
+/// How fast a free hand's target moves toward where it is sent, m/s, along a straight line:
+/// joint targets stepped at the velocity limits alone swing a free arm through 10 cm
+/// overshoots that ring for seconds (measured), where a holding hand is steadied by the rim.
+const FREE_HAND_SPEED_MPS: f64 = 0.3;
 
 /// The left arm's joints at the seated pose on the rim (the IK's warm start for both arms; the
 /// solve finds each arm's own).
@@ -69,6 +86,13 @@ pub(super) struct Hand {
     /// The bodies of the arm, woken when its targets move (an idle free arm falls asleep).
     links: Vec<RigidBodyHandle>,
     target: Option<HandTarget>,
+    /// How far past its target a free hand is sent so that it gets there against its arm's
+    /// sag (integrated from the sensed error), car frame, m; frozen while the hand holds the
+    /// rim, which carries the hand.
+    bias: NaVector<f64>,
+    /// Where a free hand was last sent on its way to its target (it goes there along a straight
+    /// line at [`FREE_HAND_SPEED_MPS`]), car frame, m; `None` while it holds the rim.
+    via: Option<NaVector<f64>>,
     grasp: Option<Grasp>,
     /// The force through the grasp over the last step, N, on the hand, car frame (`None` when
     /// it held nothing during that step).
@@ -136,6 +160,8 @@ impl Hand {
             palm,
             links,
             target: None,
+            bias: NaVector::zeros(),
+            via: None,
             grasp: None,
             force: None,
         })
@@ -198,11 +224,23 @@ impl SeatedWorld {
         let wheel_local = self.world.bodies[self.wheel.body()]
             .position()
             .inverse_transform_point(rim_f32);
+        let palm = self.hand(side).palm;
+        // On the palm, the point at the rim point now, so that the joint starts closed: made at
+        // the grasping frame across a gap, Rapier's joint solver (at its default 1 MHz
+        // stiffness) pulls the gap shut within one substep (measured: 8.7 kN through the grasp
+        // for a 9 mm gap). A gap within GRASP_SNAP_M, what placing a hand by IK leaves, is
+        // taken up at the grasping frame itself, which keeps the grip centred on the palm.
+        let palm_local = if gap_m <= GRASP_SNAP_M {
+            grasp_local()
+        } else {
+            self.world.bodies[palm]
+                .position()
+                .inverse_transform_point(rim_f32)
+        };
         let joint = SphericalJointBuilder::new()
             .local_anchor1(wheel_local)
-            .local_anchor2(grasp_local())
+            .local_anchor2(palm_local)
             .contacts_enabled(false);
-        let palm = self.hand(side).palm;
         let joint = self
             .world
             .insert_impulse_joint(self.wheel.body(), palm, joint);
@@ -213,6 +251,7 @@ impl SeatedWorld {
             on_wheel_rad,
             over_since: None,
         });
+        hand.via = None;
         hand.force = None;
         Ok(())
     }
@@ -236,7 +275,9 @@ impl SeatedWorld {
 
     /// Moves each hand that has a target toward it, by IK (the grasping point, and its frame for
     /// a [`HandTarget::Pose`]) from the last joint targets, each joint target moved by at most
-    /// its velocity limit over `period_s`; returns the largest IK position residual, m (0 when
+    /// its velocity limit over `period_s`. A free hand is sent past its target by what it
+    /// lacks of it, integrated (its arm sags under its motors' stiffness); a holding hand is
+    /// carried by the rim and sent to its target as it is. Returns the largest IK position residual, m (0 when
     /// no hand has a target). A target out of reach sends the hand to the best pose within the
     /// joint limits. Call at the control rate.
     pub fn control_hands(&mut self, period_s: f64) -> f64 {
@@ -247,11 +288,12 @@ impl SeatedWorld {
         };
         let mut worst: f64 = 0.0;
         let mut targets = HashMap::new();
-        for hand in self.hands.iter_mut() {
+        let sensed = Side::ALL.map(|side| self.grasping_point(side));
+        for (hand, sensed) in self.hands.iter_mut().zip(sensed) {
             let Some(target) = hand.target else {
                 continue;
             };
-            let (target_car, config) = match target {
+            let (mut target_car, config) = match target {
                 HandTarget::Point(point) => (
                     Isometry3::from_parts(
                         Translation3::from(point.coords),
@@ -261,6 +303,24 @@ impl SeatedWorld {
                 ),
                 HandTarget::Pose(pose) => (pose, &pose_ik),
             };
+            if hand.grasp.is_none() {
+                let goal = target_car.translation.vector;
+                let from = hand.via.unwrap_or(sensed);
+                let step = goal - from;
+                let fraction = (FREE_HAND_SPEED_MPS * period_s / step.norm().max(1e-12)).min(1.0);
+                let via = from + step * fraction;
+                hand.via = Some(via);
+                target_car.translation.vector = via;
+                let error = via - sensed;
+                hand.bias += error * HAND_INTEGRAL;
+                let norm = hand.bias.norm();
+                if norm > HAND_BIAS_MAX_M {
+                    hand.bias *= HAND_BIAS_MAX_M / norm;
+                }
+            }
+            // Zero unless the hand has been free and commanded: a run whose hands hold the rim
+            // from the start sends them to their targets exactly.
+            target_car.translation.vector += hand.bias;
             let target = self.pelvis_iso.inverse() * target_car;
             let solution = match solve(
                 &self.kinematics,
