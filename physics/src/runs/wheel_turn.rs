@@ -1,7 +1,7 @@
 //! The wheel-turning run of `chauffeur sim`: the seated robot grasps the rim with both hands at
 //! 9 and 3 o'clock and turns it back and forth (±90° at 0.25 Hz by default): every control
-//! period each hand is sent to its rim point turned by the commanded angle half a period
-//! ahead, the physics at 1 kHz; the feet may press and hold pedals meanwhile. It measures the
+//! period each hand that holds the rim is sent to its rim point turned by the commanded angle
+//! half a period ahead (one that slipped stays where it let go), the physics at 1 kHz; the feet may press and hold pedals meanwhile. It measures the
 //! wheel's tracking error, the grasp and squeeze forces, the slips and the pedal holds.
 //!
 //! Only the public [`SeatedWorld`] API: what the world is and senses is [`crate::world`].
@@ -69,7 +69,7 @@ pub struct HandSummary {
     /// window, at the window where that is greatest), N: a grip weaker than this slips.
     pub max_sustained_force_n: f64,
     /// At the end, how far its grasping point is from the rim point it took, m (a held grasp
-    /// keeps them together; a slipped hand goes on with the arm's motion, off the rim).
+    /// keeps them together; a slipped hand stays where it let go, and the wheel turns on).
     pub end_gap_m: f64,
 }
 
@@ -192,8 +192,11 @@ pub fn run_wheel_turn(
             let lead = t + 0.5 * control_every as f64 * dt;
             let theta = amplitude * (omega * lead).sin();
             for (side, rim_angle) in Side::ALL.into_iter().zip(rim_angles) {
-                let point = Point3::from(world.rim_point(rim_angle + theta));
-                world.command_hand(side, HandTarget::Point(point));
+                // A hand that slipped stays where it let go; the wheel turns on without it.
+                if world.is_grasping(side) {
+                    let point = Point3::from(world.rim_point(rim_angle + theta));
+                    world.command_hand(side, HandTarget::Point(point));
+                }
             }
             max_residual = max_residual.max(world.control_hands(period_s));
             max_residual = max_residual.max(world.control_feet(period_s));
