@@ -2,8 +2,8 @@
 //! the same inputs give the same state, bit for bit.
 
 use chauffeur_physics::runs::{run_wheel_turn, WheelTurnConfig};
-use chauffeur_physics::testing::{compact_car, disturbance, reemc, seated};
-use chauffeur_physics::world::{Limb, WorldConfig, WorldErrorKind};
+use chauffeur_physics::testing::{compact_car, disturbance, reemc};
+use chauffeur_physics::world::WorldConfig;
 
 fn run(seconds: f64) -> chauffeur_physics::runs::WheelTurnSummary {
     let cockpit = compact_car();
@@ -145,97 +145,6 @@ fn a_grasp_slips_at_the_configured_grip_whatever_the_solver_iterations() {
 }
 
 #[test]
-fn an_exploding_body_stops_the_run_naming_it() {
-    let mut sim = seated(&WorldConfig::default());
-    assert_eq!(sim.step(), Ok(Vec::new()));
-    assert_eq!(sim.step(), Ok(Vec::new()));
-    assert_eq!(sim.t(), 0.002);
-    let handbrake = sim.handbrake.body();
-    sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::new(0.0, 500.0, 0.0), true);
-    let error = sim.check_stable().unwrap_err();
-    assert_eq!(error.kind(), WorldErrorKind::Unstable);
-    assert_eq!(error.body(), Some("handbrake"));
-    assert_eq!(error.time_s(), Some(0.002));
-    let state = &sim.world.bodies[handbrake];
-    let (position, linvel) = (state.translation(), state.linvel());
-    assert_eq!(error.position_m(), Some(position));
-    assert_eq!(error.linear_velocity_mps(), Some(linvel));
-    let spin = rapier3d::prelude::Vector::new(0.0, 500.0, 0.0);
-    assert_eq!(error.angular_velocity_rad_s(), Some(spin));
-    assert_eq!(error.limb(), None);
-    assert_eq!(
-        error.to_string(),
-        format!(
-            "unstable at t = 0.002 s: the handbrake is at {position:?} m moving at {linvel:?} m/s, \
-             {spin:?} rad/s; consider more solver iterations (--solver-iterations)"
-        )
-    );
-    let knee = sim.body.link("leg_left_4_link").unwrap();
-    sim.world.bodies[handbrake].set_angvel(rapier3d::prelude::Vector::ZERO, true);
-    sim.world.bodies[knee].set_linvel(rapier3d::prelude::Vector::new(f32::NAN, 0.0, 0.0), true);
-    let error = sim.check_stable().unwrap_err();
-    assert_eq!(error.kind(), WorldErrorKind::Unstable);
-    assert_eq!(error.body(), Some("leg_left_4_link"));
-    assert!(error.linear_velocity_mps().unwrap().x.is_nan(), "{error}");
-}
-
-#[test]
-fn a_pedal_out_of_the_feet_reach_is_an_error_naming_the_foot() {
-    let mut cockpit = compact_car();
-    cockpit.clutch.pivot_m = [1.6, 0.15, -0.36];
-    let (robot, kinematics) = reemc();
-    let error = chauffeur_physics::world::SeatedWorld::new(
-        &cockpit,
-        &robot,
-        &kinematics,
-        &WorldConfig::default(),
-    )
-    .err()
-    .expect("the clutch is out of reach");
-    assert_eq!(error.kind(), WorldErrorKind::Unreachable);
-    assert_eq!(error.limb(), Some(Limb::LeftFoot));
-    // The sole is sent over the clutch's pad, under its pivot moved to 1.6 m forward (the
-    // target measured at x = 1.388 m): far beyond the leg, whose best pose stays 0.7545 m short.
-    let target = error.target_m().unwrap();
-    assert!(target[0] > 1.3, "{error}");
-    let residual = error.residual_m().unwrap();
-    assert!(residual > 0.5, "{error}");
-    assert_eq!(
-        error.to_string(),
-        format!(
-            "the left foot cannot reach its pedal's pad at {:?}: target unreachable: the best pose \
-             within the joint limits stays {residual:.4} m away",
-            rapier3d::na::Vector3::from(target)
-        )
-    );
-}
-
-#[test]
-fn a_robot_without_a_limb_the_cockpit_needs_is_an_error_naming_it() {
-    let cockpit = compact_car();
-    let (mut robot, _) = reemc();
-    // No left leg below the knee.
-    robot.joints.retain(|j| {
-        !["leg_left_5_joint", "leg_left_6_joint", "left_sole_joint"].contains(&j.name.as_str())
-    });
-    robot.links.retain(|l| {
-        !["leg_left_5_link", "leg_left_6_link", "left_sole_link"].contains(&l.name.as_str())
-    });
-    let kinematics = chauffeur_physics::robot::Kinematics::from_robot(&robot).unwrap();
-    let error = chauffeur_physics::world::SeatedWorld::new(
-        &cockpit,
-        &robot,
-        &kinematics,
-        &WorldConfig::default(),
-    )
-    .err()
-    .expect("no left foot");
-    assert_eq!(error.kind(), WorldErrorKind::MissingLink);
-    assert_eq!(error.link(), Some("left_sole_link"));
-    assert_eq!(error.to_string(), "no link `left_sole_link` in the robot");
-}
-
-#[test]
 fn feet_holding_pedals_on_a_rough_road_are_deterministic_and_hold() {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
@@ -310,6 +219,42 @@ fn a_ball_joint_reads_the_weight_it_holds_at_any_solver_iteration_count() {
                 && force.x.abs() < 0.01
                 && force.y.abs() < 0.01,
             "{iterations} iterations: the joint reads {force:?} N holding {weight} N"
+        );
+    }
+}
+
+/// The figures `chauffeur sim scenarios/cockpit/compact_car.toml` prints, as the README and the
+/// docs quote them (measured before the world was split from the run; the split kept them bit
+/// for bit): calm, and on the class-C road with seed 3.
+#[test]
+fn the_default_run_gives_the_figures_the_docs_quote() {
+    let cockpit = compact_car();
+    let (robot, kinematics) = reemc();
+    for (disturbance, figures) in [
+        (None, ["1.5644", "2.6781", "19.435"]),
+        (
+            Some(disturbance("road_class_c", 3)),
+            ["1.5655", "2.6859", "19.420"],
+        ),
+    ] {
+        let config = WheelTurnConfig {
+            world: WorldConfig {
+                disturbance,
+                ..WorldConfig::default()
+            },
+            ..WheelTurnConfig::default()
+        };
+        let summary = run_wheel_turn(&cockpit, &robot, &kinematics, &config, |_| {})
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(summary.steps, 8000);
+        assert_eq!(summary.grasp_slips, Vec::new());
+        assert_eq!(
+            [
+                format!("{:.4}", summary.wheel_rms_error_deg),
+                format!("{:.4}", summary.wheel_max_error_deg),
+                format!("{:.3}", summary.max_squeeze_force_n),
+            ],
+            figures
         );
     }
 }

@@ -275,11 +275,12 @@ impl SeatedWorld {
 
     /// Moves each hand that has a target toward it, by IK (the grasping point, and its frame for
     /// a [`HandTarget::Pose`]) from the last joint targets, each joint target moved by at most
-    /// its velocity limit over `period_s`. A free hand is sent past its target by what it
-    /// lacks of it, integrated (its arm sags under its motors' stiffness); a holding hand is
-    /// carried by the rim and sent to its target as it is. Returns the largest IK position residual, m (0 when
-    /// no hand has a target). A target out of reach sends the hand to the best pose within the
-    /// joint limits. Call at the control rate.
+    /// its velocity limit over `period_s`. A free hand goes along a straight line to its target
+    /// at 0.3 m/s and is sent past it by what it lacks of it, integrated (its arm sags under
+    /// its motors' stiffness); a holding hand keeps the correction it had (the rim carries it:
+    /// integrating against the rim would wind up). Returns the largest IK position residual, m
+    /// (0 when no hand has a target). A target out of reach sends the hand to the best pose
+    /// within the joint limits. Call at the control rate.
     pub fn control_hands(&mut self, period_s: f64) -> f64 {
         let point_ik = IkConfig::default();
         let pose_ik = IkConfig {
