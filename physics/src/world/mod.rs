@@ -3,8 +3,8 @@
 //! back, one 1 kHz physics step at a time.
 //!
 //! - [`SeatedWorld`] owns Rapier's world, its time step, its time and the car body's motion
-//!   (an optional [`Disturbance`](crate::disturbance::Disturbance)); [`SeatedWorld::step`]
-//!   advances it one step and reports the grasps that slipped.
+//!   (an optional [`Disturbance`]); [`SeatedWorld::step`] advances it one step and reports the
+//!   grasps that slipped.
 //! - Hands (`hands.rs`): [`SeatedWorld::grasp`] / [`SeatedWorld::release`] a rim point,
 //!   [`SeatedWorld::command_hand`] a task-space target, [`SeatedWorld::control_hands`] at the
 //!   control rate. Feet (`feet.rs`): [`SeatedWorld::command_pedal`],
