@@ -2,7 +2,7 @@
 //! settings, and the work is done by the library crates.
 //!
 //! Exit codes: 0 success; 1 the input has errors (a grammar that does not check, a generator
-//! bound exceeded); 2 usage errors (bad flags, or flags that do not go together); 3 `states`
+//! bound exceeded) or a `run` ended by a fault or a timeout; 2 usage errors (bad flags, or flags that do not go together); 3 `states`
 //! stopped at a bound (the counts are not the whole graph).
 
 mod bindings;
@@ -10,6 +10,7 @@ mod characterize;
 mod check;
 mod generate;
 mod output;
+mod run;
 mod sim;
 mod states;
 mod verify;
@@ -137,6 +138,30 @@ enum Command {
         #[arg(long = "pedal", value_name = "PEDAL=TRAVEL")]
         pedals: Vec<String>,
     },
+    /// Run a scenario: planner commands through the grammar system, the schedule and the
+    /// execution modules to the plant (the kinematic plant for now).
+    ///
+    /// One JSON line per command on standard output when it completes (an ignored command with
+    /// its reason, at once), one for the end of input, then a summary; progress on standard
+    /// error. Exit 0 when every accepted command ran with no fault, 1 on a fault, a timeout
+    /// (`stop_after_s`) or a scenario with errors, 2 on usage errors.
+    Run {
+        /// The scenario file (`scenarios/runs/*.toml`, docs/scenario-file.md).
+        scenario: PathBuf,
+        /// Replaces the scenario's seed (of the random policy and the disturbance), 0 to 2^64 - 1.
+        #[arg(long, value_parser = parse_seed)]
+        seed: Option<u64>,
+        /// Replaces the scenario's choice policy.
+        #[arg(long, value_enum)]
+        policy: Option<RunPolicyArg>,
+        /// Replaces the scenario's timing: `async` (each limb its own queue) or `ticks`.
+        #[arg(long, value_enum)]
+        timing: Option<TimingArg>,
+        /// Leave the wall-clock figures (wall_s, real_time_factor, controller_cycle_*) out of
+        /// the summary, so that two runs print the same bytes.
+        #[arg(long)]
+        no_wall_time: bool,
+    },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     ///
     /// Exit 0 when the whole graph was explored; 3 when --max, --max-memory-mib, --max-steps
@@ -212,6 +237,18 @@ enum ModeArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum RunPolicyArg {
+    First,
+    Random,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TimingArg {
+    Async,
+    Ticks,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum PolicyArg {
     Random,
     First,
@@ -284,6 +321,27 @@ fn main() -> ExitCode {
             mode,
             limits,
         } => verify::run(&system, max_states, mode.config(&limits)),
+        Command::Run {
+            scenario,
+            seed,
+            policy,
+            timing,
+            no_wall_time,
+        } => run::run(
+            &scenario,
+            run::Flags {
+                seed,
+                policy: policy.map(|p| match p {
+                    RunPolicyArg::First => chauffeur_harness::PolicyKind::First,
+                    RunPolicyArg::Random => chauffeur_harness::PolicyKind::Random,
+                }),
+                timing: timing.map(|t| match t {
+                    TimingArg::Async => chauffeur_interpreter::Timing::Async,
+                    TimingArg::Ticks => chauffeur_interpreter::Timing::Ticks,
+                }),
+                wall_time: !no_wall_time,
+            },
+        ),
         Command::States {
             file,
             max,

@@ -1,0 +1,26 @@
+//! The top-level harness of chauffeur: what joins the grammar system, the interpreter's
+//! execution and a plant into one run (issue 10's closed loop).
+//!
+//! - [`scenario`]: the scenario file (`scenarios/runs/*.toml`) — the cockpit, the system with
+//!   its bindings, an optional disturbance, the seed, the choice policy, the timing, the plant,
+//!   the time limit and the planner commands (inline or from a stream file) — every field
+//!   checked where it is read, every error `file:line:col` naming the field;
+//! - [`diagnostic`]: the codes (`H0xx`) of what can be wrong in a scenario or its stream;
+//! - [`run`]: a scenario run on the kinematic plant — commands reacted as they arrive, planned
+//!   and executed a control period at a time — and its JSON records (one line per command,
+//!   a summary).
+//!
+//! Not here: the physics plant (the physics world is not yet a plant; a scenario asking for it
+//! is refused), the sensor-aware choice policy, traces. The harness parses no grammar and
+//! simulates no mechanism itself: those are the grammar, interpreter and physics crates'.
+
+#![warn(missing_docs)]
+
+pub mod diagnostic;
+pub mod run;
+pub mod scenario;
+
+pub use run::{run, RunOptions, RunOutcome, Summary};
+pub use scenario::{
+    load_scenario, parse_scenario, PlantKind, PolicyKind, Scenario, ScenarioCommand, ScenarioErrors,
+};

@@ -1,0 +1,678 @@
+//! A scenario run on the kinematic plant: the closed loop of issue 10 without physics.
+//!
+//! Every control period (the executor's, 10 ms): the commands that have arrived are reacted
+//! by the [`SystemGenerator`] with the scenario's policy, planned
+//! ([`PlannedTask::from_reaction`]) and pushed to the [`Executor`], which starts and steps
+//! the execution modules and advances the plant. A command with `at_s` arrives then; one
+//! without, at the first period after the previous command's task has finished (at once if
+//! the previous was ignored). Once the last command has arrived the generator finishes (end
+//! of input) and what it emits runs as one more task. An ignored command is reported with its
+//! reason, as `chauffeur generate` does, and the run goes on; a fault stops it; so does
+//! reaching `stop_after_s` with work left (a timeout).
+//!
+//! Output: one JSON line per command when it completes (an ignored command at once), one for
+//! the end of input, then a summary. Times are rounded to the microsecond, other figures to
+//! 1e-6 of their unit, so the lines read well; the same scenario and seed give the same bytes
+//! except the summary's wall-clock fields (`wall_s`, `real_time_factor`,
+//! `controller_cycle_p99_us`, `controller_cycle_max_us`), which [`RunOptions::wall_time`]
+//! leaves out.
+//!
+//! Not here: the physics plant, the sensor-aware policy, traces, the model's violations (the
+//! grammar's business, `chauffeur generate` prints them).
+
+use crate::scenario::{timing_name, PlantKind, PolicyKind, Scenario};
+use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
+use chauffeur_grammar::system::{SystemGenerator, SystemIgnore, SystemReaction};
+use chauffeur_interpreter::exec::{
+    ExecConfig, ExecReport, Executor, Fault, FaultKind, Plan, PlannedTask, Progress, Timing,
+};
+use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant, Plant, PlantEvent};
+use chauffeur_interpreter::CockpitModel;
+use serde::Serialize;
+use std::io::Write;
+use std::time::Instant;
+
+/// What the command line may change in a scenario, and what the output holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOptions {
+    /// Replaces the scenario's timing.
+    pub timing: Option<Timing>,
+    /// Replaces the scenario's policy.
+    pub policy: Option<PolicyKind>,
+    /// Whether the summary holds the wall-clock figures (which differ run to run).
+    pub wall_time: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> RunOptions {
+        RunOptions {
+            timing: None,
+            policy: None,
+            wall_time: true,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunEnd {
+    /// Every command arrived and every accepted one ran to its end with no fault.
+    Finished,
+    /// A fault stopped it.
+    Fault,
+    /// `stop_after_s` was reached with work left.
+    Timeout,
+}
+
+/// What a run did, and how to say it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutcome {
+    /// The summary (also the last line written).
+    pub summary: Summary,
+    /// How many lines were written before the summary.
+    pub n_lines: usize,
+}
+
+/// A value rounded to 1e-6 of its unit (a microsecond for a time).
+fn micro(value: f64) -> f64 {
+    let rounded = (value * 1e6).round() / 1e6;
+    // An empty sum or a rounded tiny negative is -0.0, which would print as such.
+    if rounded == 0.0 {
+        0.0
+    } else {
+        rounded
+    }
+}
+
+/// The line of one command, when it completes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CommandLine {
+    /// The planner command.
+    pub command: String,
+    /// Its arrival time as the scenario gives it, s; absent: as soon as the previous was done.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_s: Option<f64>,
+    /// When it was reacted to, s.
+    pub arrived_s: f64,
+    /// Accepted or not, and what followed.
+    #[serde(flatten)]
+    pub outcome: CommandOutcome,
+}
+
+/// What became of a command.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum CommandOutcome {
+    /// The system ignored it: nothing ran.
+    Ignored {
+        /// Always `false`.
+        accepted: bool,
+        /// Why (`unknown command`, `not valid now`, `refused by a component`).
+        reason: &'static str,
+        /// The reason's details.
+        #[serde(flatten)]
+        detail: IgnoreDetail,
+    },
+    /// The system accepted it: its terminals ran (or were running when the run stopped).
+    Accepted(Execution),
+}
+
+/// The fields that go with some ignore reasons.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum IgnoreDetail {
+    /// No detail.
+    None {},
+    /// Not valid now: the planner commands that are.
+    NotValidNow {
+        /// The commands valid now.
+        valid: Vec<String>,
+    },
+    /// A component refused its part.
+    Refused {
+        /// The component.
+        component: String,
+        /// The component command it refused.
+        refused: String,
+    },
+}
+
+/// An accepted command's (or the end of input's) execution.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Execution {
+    /// Always `true`.
+    pub accepted: bool,
+    /// The component commands it was dispatched as.
+    pub dispatched: Vec<String>,
+    /// The terminals it emitted, in order, qualified.
+    pub terminals: Vec<String>,
+    /// When its first action started, s; absent if none did.
+    pub started_s: Option<f64>,
+    /// When its last action finished, s; absent if the run stopped before.
+    pub finished_s: Option<f64>,
+    /// Regrabs its actions made to correct slips.
+    pub regrabs: usize,
+    /// The faults in its actions (a fault stops the run), in words.
+    pub faults: Vec<String>,
+}
+
+/// The line of the end of input: what the generator's finish emitted and ran.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EndLine {
+    /// Always `true`.
+    pub end: bool,
+    /// Whether the commands formed a whole sentence of every grammar.
+    pub complete: bool,
+    /// When it happened, s.
+    pub arrived_s: f64,
+    /// What it ran.
+    #[serde(flatten)]
+    pub execution: Execution,
+}
+
+/// The last line: the run in figures. Figures the kinematic plant cannot give (squeeze
+/// forces, joint margins, an RMS tracking error) are not in it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// The scenario file, as given.
+    pub scenario: String,
+    /// `kinematic`.
+    pub plant: &'static str,
+    /// `first` or `random`.
+    pub policy: &'static str,
+    /// `async` or `ticks`.
+    pub timing: &'static str,
+    /// The seed.
+    pub seed: u64,
+    /// Every accepted command ran with no fault and the run ended before `stop_after_s`.
+    pub success: bool,
+    /// How it ended.
+    pub end: RunEnd,
+    /// Simulated time, s.
+    pub sim_s: f64,
+    /// Wall-clock time of the run, s (not with `--no-wall-time`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_s: Option<f64>,
+    /// Simulated over wall-clock time (not with `--no-wall-time`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub real_time_factor: Option<f64>,
+    /// Commands in the scenario.
+    pub commands: usize,
+    /// Commands that arrived before the run ended.
+    pub arrived: usize,
+    /// Commands ignored.
+    pub ignored: usize,
+    /// Accepted commands whose actions all finished.
+    pub completed: usize,
+    /// Faults (the first stops the run).
+    pub faults: usize,
+    /// Regrabs made to correct slips.
+    pub regrabs: usize,
+    /// Model-against-plant comparisons made (every tick, or every action in async).
+    pub comparisons: usize,
+    /// Actions run.
+    pub actions: usize,
+    /// Wheel turns run, and synchronized (two-hand) ones among them.
+    pub turns: usize,
+    /// Synchronized turns.
+    pub group_turns: usize,
+    /// The largest difference between a turn's reference and the sensed wheel, degrees.
+    pub wheel_max_tracking_error_deg: f64,
+    /// The largest difference between two hands' arc progress in a group, degrees.
+    pub max_arc_progress_difference_deg: f64,
+    /// The largest slip of a hand along the rim, degrees.
+    pub max_rim_slip_deg: f64,
+    /// The largest force a grip carried in a turn, N (the kinematic plant's virtual spring).
+    pub max_grip_force_n: f64,
+    /// The 99th percentile of one control period's work (reactions, scheduling, the
+    /// executor's step, the kinematic plant's advance included), wall-clock µs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub controller_cycle_p99_us: Option<f64>,
+    /// The longest control period's work, wall-clock µs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub controller_cycle_max_us: Option<f64>,
+}
+
+/// An accepted command whose line is not written yet.
+struct Open {
+    line: Line,
+    task: usize,
+}
+
+enum Line {
+    Command {
+        command: String,
+        at_s: Option<f64>,
+        arrived_s: f64,
+        dispatched: Vec<String>,
+        terminals: Vec<String>,
+    },
+    End {
+        complete: bool,
+        arrived_s: f64,
+        dispatched: Vec<String>,
+        terminals: Vec<String>,
+    },
+}
+
+/// A scenario's run could not start: the generator or the executor refused its settings.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunError(pub String);
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// How a run failed to finish writing.
+#[derive(Debug)]
+pub enum RunFailure {
+    /// It could not start.
+    Start(RunError),
+    /// Its output could not be written.
+    Output(std::io::Error),
+}
+
+impl From<std::io::Error> for RunFailure {
+    fn from(error: std::io::Error) -> RunFailure {
+        RunFailure::Output(error)
+    }
+}
+
+fn write_line(out: &mut dyn Write, record: &impl Serialize) -> std::io::Result<()> {
+    let text = serde_json::to_string(record).map_err(std::io::Error::other)?;
+    out.write_all(text.as_bytes())?;
+    out.write_all(b"\n")?;
+    out.flush()
+}
+
+/// How far past an arrival time a period's start may be and still count as on it (the plant's
+/// time is a sum of periods, so `0.1` may be `0.09999999999999999`).
+const ARRIVAL_EPSILON_S: f64 = 1e-9;
+
+/// Runs `scenario` on its plant, writing the JSON lines to `out` and progress lines (plain
+/// text) to `progress`.
+pub fn run(
+    scenario: &Scenario,
+    options: &RunOptions,
+    out: &mut dyn Write,
+    progress: &mut dyn FnMut(&str),
+) -> Result<RunOutcome, RunFailure> {
+    let PlantKind::Kinematic = scenario.plant;
+    let timing = options.timing.unwrap_or(scenario.timing);
+    let policy_kind = options.policy.unwrap_or(scenario.policy);
+    let wall_start = Instant::now();
+    let system = &scenario.system;
+    let bindings = &scenario.bindings;
+    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let config = ExecConfig {
+        timing,
+        max_duration_s: scenario.stop_after_s,
+        ..ExecConfig::default()
+    };
+    let dt = config.control_period_s;
+    let mut executor = Executor::new(
+        bindings,
+        Plan::starting_from(CockpitModel::default()),
+        config,
+        &plant,
+    )
+    .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
+    let policy: Box<dyn ChoicePolicy> = match policy_kind {
+        PolicyKind::First => Box::new(FirstPolicy),
+        PolicyKind::Random => Box::new(RandomPolicy::new(scenario.seed)),
+    };
+    let mut generator = SystemGenerator::new(system, Config::default(), policy)
+        .map_err(|e| RunFailure::Start(RunError(e.to_string())))?;
+    let names = |reaction: &SystemReaction| -> Vec<String> {
+        reaction
+            .emitted()
+            .iter()
+            .map(|&t| system.name_of(t))
+            .collect()
+    };
+    let commands = &scenario.commands;
+    let mut next = 0;
+    // The task of the last command that arrived, if it was accepted.
+    let mut previous_task: Option<usize> = None;
+    let mut finished_input = false;
+    let mut open: Vec<Open> = Vec::new();
+    let mut n_lines = 0;
+    let mut ignored = 0;
+    let mut completed = 0;
+    let mut harness_faults: Vec<Fault> = Vec::new();
+    let mut cycles_us: Vec<f64> = Vec::new();
+    let end = loop {
+        let cycle = Instant::now();
+        let now = plant.time_s();
+        // Completions first: a command waiting on its predecessor arrives in this period.
+        let report = executor.report();
+        let mut k = 0;
+        while k < open.len() {
+            // The end of input's line comes last, after every command's.
+            let last_to_write = match open[k].line {
+                Line::End { .. } => open.len() == 1,
+                Line::Command { .. } => true,
+            };
+            if last_to_write && executor.task_finished(open[k].task) {
+                let done = open.remove(k);
+                if matches!(done.line, Line::Command { .. }) {
+                    completed += 1;
+                }
+                write_line(out, &finished(done, report, true, &[]))?;
+                n_lines += 1;
+            } else {
+                k += 1;
+            }
+        }
+        // Arrivals.
+        while next < commands.len() {
+            let command = &commands[next];
+            let due = match command.at_s {
+                Some(at_s) => now + ARRIVAL_EPSILON_S >= at_s,
+                None => previous_task.is_none_or(|task| executor.task_finished(task)),
+            };
+            if !due {
+                break;
+            }
+            next += 1;
+            let reaction = match generator.react(&command.name) {
+                Ok(reaction) => reaction,
+                Err(e) => {
+                    return Err(RunFailure::Start(RunError(format!(
+                        "on command `{}` at {:.3} s: {e}",
+                        command.name, now
+                    ))))
+                }
+            };
+            match reaction.reason() {
+                None => {
+                    let task = executor.plan().n_tasks();
+                    executor.push(&PlannedTask::from_reaction(
+                        system,
+                        Some(&command.name),
+                        &reaction,
+                    ));
+                    progress(&format!(
+                        "chauffeur run: {now:9.3} s  command {}/{} {} accepted",
+                        next,
+                        commands.len(),
+                        command.name
+                    ));
+                    previous_task = Some(task);
+                    open.push(Open {
+                        task,
+                        line: Line::Command {
+                            command: command.name.clone(),
+                            at_s: command.at_s,
+                            arrived_s: now,
+                            dispatched: reaction.dispatched().to_vec(),
+                            terminals: names(&reaction),
+                        },
+                    });
+                }
+                Some(reason) => {
+                    ignored += 1;
+                    previous_task = None;
+                    progress(&format!(
+                        "chauffeur run: {now:9.3} s  command {}/{} {} ignored: {}",
+                        next,
+                        commands.len(),
+                        command.name,
+                        reason.as_str()
+                    ));
+                    write_line(
+                        out,
+                        &CommandLine {
+                            command: command.name.clone(),
+                            at_s: command.at_s.map(micro),
+                            arrived_s: micro(now),
+                            outcome: CommandOutcome::Ignored {
+                                accepted: false,
+                                reason: reason.as_str(),
+                                detail: match reason {
+                                    SystemIgnore::UnknownCommand => IgnoreDetail::None {},
+                                    SystemIgnore::NotValidNow { valid } => {
+                                        IgnoreDetail::NotValidNow {
+                                            valid: valid.clone(),
+                                        }
+                                    }
+                                    SystemIgnore::Refused { component, command } => {
+                                        IgnoreDetail::Refused {
+                                            component: component.clone(),
+                                            refused: command.clone(),
+                                        }
+                                    }
+                                },
+                            },
+                        },
+                    )?;
+                    n_lines += 1;
+                }
+            }
+        }
+        if next == commands.len() && !finished_input {
+            finished_input = true;
+            let ending = generator.finish().map_err(|e| {
+                RunFailure::Start(RunError(format!("at end of input at {now:.3} s: {e}")))
+            })?;
+            let task = executor.plan().n_tasks();
+            executor.push(&PlannedTask::from_reaction(system, None, &ending));
+            open.push(Open {
+                task,
+                line: Line::End {
+                    complete: ending.complete(),
+                    arrived_s: now,
+                    dispatched: ending.dispatched().to_vec(),
+                    terminals: names(&ending),
+                },
+            });
+            // Its task may have no unit: it is then finished at once.
+            continue;
+        }
+        if finished_input && open.is_empty() {
+            break RunEnd::Finished;
+        }
+        if now + ARRIVAL_EPSILON_S >= scenario.stop_after_s {
+            break RunEnd::Timeout;
+        }
+        match executor.step(&mut plant) {
+            Progress::Busy => {}
+            Progress::Stopped => break RunEnd::Fault,
+            Progress::Idle => {
+                // Waiting for a command to arrive: time goes on, the limbs hold still.
+                let events = plant.advance(dt);
+                if let Some(kind) = events.into_iter().find_map(|event| match event {
+                    PlantEvent::Capture { .. } => None,
+                    PlantEvent::Slip {
+                        limb,
+                        control,
+                        distance_m,
+                    } => Some(FaultKind::Slip {
+                        limb,
+                        control,
+                        distance_m,
+                    }),
+                    PlantEvent::Instability { what } => Some(FaultKind::Instability { what }),
+                }) {
+                    harness_faults.push(Fault {
+                        time_s: plant.time_s(),
+                        action: "-".into(),
+                        kind,
+                    });
+                    break RunEnd::Fault;
+                }
+            }
+        }
+        cycles_us.push(cycle.elapsed().as_secs_f64() * 1e6);
+    };
+    let report = executor.report();
+    let faults: Vec<Fault> = report
+        .faults
+        .iter()
+        .chain(&harness_faults)
+        .cloned()
+        .collect();
+    // Every command still open is written unfinished; a fault goes on the line of the command
+    // whose action it is in, else on the first open one.
+    let fault_owner = faults.first().map(|fault| {
+        let plan = executor.plan();
+        let in_action = (0..plan.units().len()).find(|&u| {
+            let name: Vec<String> = plan.units()[u]
+                .terminals
+                .iter()
+                .map(|&t| bindings.get(t).terminal.clone())
+                .collect();
+            name.join("+") == fault.action && !report.executed.iter().any(|e| e.unit == u)
+        });
+        in_action.map(|u| plan.task_of(u))
+    });
+    let owner_task = match fault_owner {
+        Some(Some(task)) if open.iter().any(|o| o.task == task) => Some(task),
+        Some(_) => open.first().map(|o| o.task),
+        None => None,
+    };
+    let fault_words: Vec<String> = faults.iter().map(Fault::to_string).collect();
+    for left in open {
+        let with = if Some(left.task) == owner_task {
+            fault_words.as_slice()
+        } else {
+            &[]
+        };
+        write_line(out, &finished(left, report, false, with))?;
+        n_lines += 1;
+    }
+    let sim_s = plant.time_s();
+    let wall_s = wall_start.elapsed().as_secs_f64();
+    cycles_us.sort_by(f64::total_cmp);
+    let percentile = |p: f64| -> Option<f64> {
+        let n = cycles_us.len();
+        // To the nanosecond.
+        (n > 0).then(|| {
+            (cycles_us[((p * n as f64).ceil() as usize).clamp(1, n) - 1] * 1e3).round() / 1e3
+        })
+    };
+    let turns = &report.turns;
+    let summary = Summary {
+        scenario: scenario.path.display().to_string(),
+        plant: PlantKind::Kinematic.as_str(),
+        policy: policy_kind.as_str(),
+        timing: timing_name(timing),
+        seed: scenario.seed,
+        success: end == RunEnd::Finished && faults.is_empty(),
+        end,
+        sim_s: micro(sim_s),
+        wall_s: options.wall_time.then_some(micro(wall_s)),
+        // To a tenth: the figure varies from run to run by far more.
+        real_time_factor: options.wall_time.then(|| {
+            if wall_s > 0.0 {
+                (sim_s / wall_s * 10.0).round() / 10.0
+            } else {
+                0.0
+            }
+        }),
+        commands: commands.len(),
+        arrived: next,
+        ignored,
+        completed,
+        faults: faults.len(),
+        regrabs: report.n_regrabs,
+        comparisons: report.n_comparisons,
+        actions: report.executed.len(),
+        turns: turns.n_turns,
+        group_turns: turns.n_group_turns,
+        wheel_max_tracking_error_deg: micro(turns.max_tracking_error_deg),
+        max_arc_progress_difference_deg: micro(turns.max_arc_progress_difference_deg),
+        max_rim_slip_deg: micro(turns.max_rim_slip_deg),
+        max_grip_force_n: micro(turns.max_grip_force_n),
+        controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
+        controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
+    };
+    progress(&format!(
+        "chauffeur run: {:9.3} s  {}{}",
+        sim_s,
+        match end {
+            RunEnd::Finished => "finished",
+            RunEnd::Fault => "stopped by a fault",
+            RunEnd::Timeout => "timed out",
+        },
+        if options.wall_time {
+            format!(
+                " in {wall_s:.3} s of wall time ({:.0}x real time)",
+                summary.real_time_factor.unwrap_or(0.0)
+            )
+        } else {
+            String::new()
+        }
+    ));
+    write_line(out, &summary)?;
+    Ok(RunOutcome { summary, n_lines })
+}
+
+/// A command's line or the end's.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Finished {
+    Command(CommandLine),
+    End(EndLine),
+}
+
+/// The line of an open command (or the end of input), from what its task's actions did;
+/// `done`: whether they all finished.
+fn finished(open: Open, report: &ExecReport, done: bool, faults: &[String]) -> Finished {
+    let units: Vec<_> = report
+        .executed
+        .iter()
+        .filter(|e| e.task == open.task)
+        .collect();
+    let started_s = units.iter().map(|e| e.start_s).reduce(f64::min).map(micro);
+    let execution = |dispatched: Vec<String>, terminals: Vec<String>, arrived_s: f64| {
+        let finished_s = done.then(|| {
+            micro(
+                units
+                    .iter()
+                    .map(|e| e.end_s)
+                    .reduce(f64::max)
+                    .unwrap_or(arrived_s),
+            )
+        });
+        Execution {
+            accepted: true,
+            dispatched,
+            terminals,
+            started_s,
+            finished_s,
+            regrabs: units.iter().map(|e| e.n_regrabs).sum(),
+            faults: faults.to_vec(),
+        }
+    };
+    match open.line {
+        Line::Command {
+            command,
+            at_s,
+            arrived_s,
+            dispatched,
+            terminals,
+        } => Finished::Command(CommandLine {
+            command,
+            at_s: at_s.map(micro),
+            arrived_s: micro(arrived_s),
+            outcome: CommandOutcome::Accepted(execution(dispatched, terminals, arrived_s)),
+        }),
+        Line::End {
+            complete,
+            arrived_s,
+            dispatched,
+            terminals,
+        } => Finished::End(EndLine {
+            end: true,
+            complete,
+            arrived_s: micro(arrived_s),
+            execution: execution(dispatched, terminals, arrived_s),
+        }),
+    }
+}

@@ -1,0 +1,732 @@
+//! The scenario file (`scenarios/runs/*.toml`, docs/scenario-file.md): what one run is made of.
+//!
+//! ```toml
+//! cockpit = "../cockpit/compact_car.toml"
+//! system = "../systems/cockpit.toml"       # its bindings come with it
+//! disturbance = "../disturbances/road_class_c.toml"   # optional
+//! seed = 1
+//! policy = "first"                         # first | random
+//! timing = "async"                         # async | ticks
+//! plant = "kinematic"                      # kinematic
+//! stop_after_s = 120.0
+//! [[command]]
+//! name = "StartOff"
+//! at_s = 0.0                               # optional
+//! ```
+//!
+//! or `stream = "../streams/start_off.txt"` instead of the `[[command]]` tables. Paths are
+//! relative to the scenario file's folder (absolute paths are taken as they are). Every field
+//! is checked where it is read, with a `file:line:col` error naming it and what it accepts
+//! (codes in [`crate::diagnostic`]); the files the scenario names are read and checked by their
+//! own loaders (their errors name their own files); every command must be one the system has
+//! (a misspelt one gets the nearest name). The first error stops the loading.
+//!
+//! This module reads and checks; it runs nothing ([`crate::run`] does).
+
+use crate::diagnostic::Code;
+use chauffeur_diagnostics::{
+    read_to_string_capped, toml_message, Diagnostic, Label, SourceFile, Span, MAX_SOURCE_BYTES,
+};
+use chauffeur_grammar::generator::{Config, FirstPolicy};
+use chauffeur_grammar::system::{check_system_source, System, SystemGenerator, SystemIgnore};
+use chauffeur_interpreter::exec::Timing;
+use chauffeur_interpreter::{bindings_of, BindingSet};
+use chauffeur_physics::cockpit::{parse_cockpit, CockpitConfig};
+use chauffeur_physics::disturbance::{load_disturbance, parse_disturbance, Disturbance};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// Every diagnostic of a scenario that cannot be run, each with the file it is about (the
+/// scenario, its stream, or a file it names), in the order found.
+pub type ScenarioErrors = Vec<(SourceFile, Diagnostic)>;
+
+/// The step the disturbance is sampled at, s: the physics world's (1 kHz).
+pub const DISTURBANCE_STEP_S: f64 = 0.001;
+
+/// The longest run a scenario may ask for, s (a day).
+pub const MAX_STOP_AFTER_S: f64 = 86_400.0;
+
+/// The largest seed a scenario file can hold: TOML integers are signed 64-bit (the `--seed`
+/// flag takes any `u64`).
+pub const MAX_FILE_SEED: u64 = i64::MAX as u64;
+
+/// How choices between a grammar's options are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PolicyKind {
+    /// Always the first option.
+    First,
+    /// Uniformly at random, from the scenario's seed.
+    Random,
+}
+
+impl PolicyKind {
+    /// As written in the file and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PolicyKind::First => "first",
+            PolicyKind::Random => "random",
+        }
+    }
+}
+
+/// What the commands drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlantKind {
+    /// The interpreter's ideal kinematic plant (no dynamics).
+    Kinematic,
+}
+
+impl PlantKind {
+    /// As written in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlantKind::Kinematic => "kinematic",
+        }
+    }
+}
+
+/// The word a timing is written as.
+pub fn timing_name(timing: Timing) -> &'static str {
+    match timing {
+        Timing::Ticks => "ticks",
+        Timing::Async => "async",
+    }
+}
+
+/// One planner command of the scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioCommand {
+    /// The command, one the system has.
+    pub name: String,
+    /// When it arrives, s; `None`: as soon as the previous command is done.
+    pub at_s: Option<f64>,
+}
+
+/// A disturbance file, read and checked.
+#[derive(Debug)]
+pub struct NamedDisturbance {
+    /// The file.
+    pub path: PathBuf,
+    /// What it holds.
+    pub disturbance: Disturbance,
+}
+
+/// A scenario, every file it names read and checked.
+#[derive(Debug)]
+pub struct Scenario {
+    /// The scenario file, as given.
+    pub path: PathBuf,
+    /// The cockpit file.
+    pub cockpit_path: PathBuf,
+    /// The cockpit.
+    pub cockpit: CockpitConfig,
+    /// The grammar system.
+    pub system: System,
+    /// Its bindings.
+    pub bindings: BindingSet,
+    /// The disturbance, if any.
+    pub disturbance: Option<NamedDisturbance>,
+    /// The seed (of the random policy and the disturbance).
+    pub seed: u64,
+    /// The choice policy.
+    pub policy: PolicyKind,
+    /// The timing.
+    pub timing: Timing,
+    /// The plant.
+    pub plant: PlantKind,
+    /// A run not finished by then fails, simulated s.
+    pub stop_after_s: f64,
+    /// The commands, in order (at least one).
+    pub commands: Vec<ScenarioCommand>,
+}
+
+impl Scenario {
+    /// The same scenario with another seed (the `--seed` flag): the disturbance, if any, is
+    /// read again with it.
+    pub fn with_seed(mut self, seed: u64) -> Result<Scenario, ScenarioErrors> {
+        if let Some(named) = &mut self.disturbance {
+            named.disturbance = load_disturbance(&named.path, seed, DISTURBANCE_STEP_S)
+                .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+        }
+        self.seed = seed;
+        Ok(self)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    cockpit: Spanned<String>,
+    system: Spanned<String>,
+    disturbance: Option<Spanned<String>>,
+    seed: Spanned<toml::Value>,
+    policy: Spanned<String>,
+    timing: Spanned<String>,
+    plant: Spanned<String>,
+    stop_after_s: Spanned<f64>,
+    command: Option<Vec<RawCommand>>,
+    stream: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCommand {
+    name: Spanned<String>,
+    at_s: Option<Spanned<f64>>,
+}
+
+fn span<T>(value: &Spanned<T>) -> Span {
+    Span::new(value.span().start, value.span().end)
+}
+
+fn error(code: Code, at: Span, message: impl Into<String>, help: impl Into<String>) -> Diagnostic {
+    Diagnostic::new(code, message, Label::new(at, "here")).with_help(help)
+}
+
+/// A number as a message shows it: plain when it reads well, in exponent form when huge or tiny.
+fn shown(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e7).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// Reads a scenario file (at most [`MAX_SOURCE_BYTES`]) and everything it names.
+pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioErrors> {
+    let shown_path = path.display().to_string();
+    match read_to_string_capped(path, MAX_SOURCE_BYTES) {
+        Ok(text) => parse_scenario(path, &text),
+        Err(e) => Err(vec![(
+            SourceFile::new(shown_path, ""),
+            error(
+                Code::ScenarioCannotRead,
+                Span::new(0, 0),
+                format!("cannot read the scenario file: {e}"),
+                "check the path; a scenario is UTF-8 TOML of at most 16 MiB",
+            ),
+        )]),
+    }
+}
+
+/// Checks a scenario's text; `path` names it in messages and its folder is where the paths
+/// it holds are resolved from. The files it names are read.
+pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioErrors> {
+    let file = SourceFile::new(path.display().to_string(), text);
+    let here = |d: Diagnostic| vec![(file.clone(), d)];
+    let raw: RawScenario = toml::from_str(text).map_err(|e| {
+        let at = e
+            .span()
+            .map_or(Span::new(0, 0), |r| Span::new(r.start, r.end));
+        let said = toml_message(e.message(), e.span(), text);
+        let diagnostic = error(
+            Code::ScenarioShape,
+            at,
+            said.message,
+            Code::ScenarioShape.help(),
+        );
+        here(match said.note {
+            Some(note) => diagnostic.with_note(note),
+            None => diagnostic,
+        })
+    })?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let seed = read_seed(&raw.seed).map_err(here)?;
+    let policy = read_policy(&raw.policy).map_err(here)?;
+    let timing = read_timing(&raw.timing).map_err(here)?;
+    let plant = read_plant(&raw.plant).map_err(here)?;
+    let stop_after_s = read_number(
+        "stop_after_s",
+        &raw.stop_after_s,
+        |v| v > 0.0 && v <= MAX_STOP_AFTER_S,
+        "a duration above 0 and at most 86400 s",
+        "120.0",
+    )
+    .map_err(here)?;
+    // The commands' shape before any file is read: one of the two ways, times in order.
+    let inline = match (&raw.command, &raw.stream) {
+        (Some(_), Some(stream)) => {
+            return Err(here(error(
+                Code::ScenarioShape,
+                span(stream),
+                "both `stream` and `[[command]]` are given",
+                "give the commands one way: a `stream` file or `[[command]]` tables",
+            )))
+        }
+        (None, None) => {
+            return Err(here(error(
+                Code::ScenarioShape,
+                Span::new(0, 0),
+                "no commands: neither `stream` nor `[[command]]` is given",
+                "add `[[command]]` tables (`name`, optional `at_s`) or `stream = \"FILE\"`",
+            )))
+        }
+        (Some(commands), None) => Some(read_inline(commands, stop_after_s).map_err(here)?),
+        (None, Some(_)) => None,
+    };
+    let cockpit_path = base.join(raw.cockpit.get_ref());
+    let cockpit_text = read_named(&file, &raw.cockpit, &cockpit_path, "the cockpit file")?;
+    let cockpit = parse_cockpit(&cockpit_path.display().to_string(), &cockpit_text)
+        .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+    let system_path = base.join(raw.system.get_ref());
+    let system_text = read_named(&file, &raw.system, &system_path, "the system file")?;
+    let system = check_system_source(
+        SourceFile::new(system_path.display().to_string(), system_text),
+        system_path.parent().unwrap_or(Path::new(".")),
+    )
+    .into_system()
+    .map_err(|report| report.diagnostics().to_vec())?;
+    let bindings = match bindings_of(&system) {
+        Ok(Some(bindings)) => bindings,
+        Ok(None) => {
+            return Err(here(error(
+                Code::ScenarioSystem,
+                span(&raw.system),
+                format!(
+                    "the system `{}` names no bindings: a run needs to know what its terminals do",
+                    system_path.display()
+                ),
+                "add `bindings = \"…\"` to the system file (docs/system-file.md)",
+            )))
+        }
+        Err(errors) => return Err(errors),
+    };
+    let disturbance = match &raw.disturbance {
+        Some(name) => {
+            let disturbance_path = base.join(name.get_ref());
+            let text = read_named(&file, name, &disturbance_path, "the disturbance file")?;
+            let disturbance = parse_disturbance(
+                &disturbance_path.display().to_string(),
+                &text,
+                seed,
+                DISTURBANCE_STEP_S,
+            )
+            .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+            Some(NamedDisturbance {
+                path: disturbance_path,
+                disturbance,
+            })
+        }
+        None => None,
+    };
+    let mut known = KnownCommands::new(&system);
+    let commands = match (inline, &raw.stream) {
+        (Some(commands), _) => {
+            for (command, at) in &commands {
+                known.check(&command.name).map_err(|(message, help)| {
+                    here(error(Code::UnknownCommand, *at, message, help))
+                })?;
+            }
+            if commands.is_empty() {
+                return Err(here(error(
+                    Code::EmptyCommands,
+                    Span::new(0, 0),
+                    "`[[command]]` is given but holds no command",
+                    "add at least one `[[command]]` with a `name`",
+                )));
+            }
+            commands.into_iter().map(|(c, _)| c).collect()
+        }
+        (None, Some(stream)) => {
+            let stream_path = base.join(stream.get_ref());
+            let stream_text = read_named(&file, stream, &stream_path, "the stream file")?;
+            let stream_file = SourceFile::new(stream_path.display().to_string(), stream_text);
+            let commands = read_stream(stream_file.text());
+            if commands.is_empty() {
+                return Err(here(error(
+                    Code::EmptyCommands,
+                    span(stream),
+                    format!("the stream `{}` holds no command", stream_path.display()),
+                    "a stream holds commands separated by whitespace; `#` starts a comment",
+                )));
+            }
+            let mut read = Vec::with_capacity(commands.len());
+            for (name, at) in commands {
+                known.check(name).map_err(|(message, help)| {
+                    vec![(
+                        stream_file.clone(),
+                        error(Code::UnknownCommand, at, message, help),
+                    )]
+                })?;
+                read.push(ScenarioCommand {
+                    name: name.to_string(),
+                    at_s: None,
+                });
+            }
+            read
+        }
+        (None, None) => Vec::new(),
+    };
+    Ok(Scenario {
+        path: path.to_path_buf(),
+        cockpit_path,
+        cockpit,
+        system,
+        bindings,
+        disturbance,
+        seed,
+        policy,
+        timing,
+        plant,
+        stop_after_s,
+        commands,
+    })
+}
+
+/// Reads a file the scenario names at `field`; an unreadable one is the scenario's error, at
+/// the field.
+fn read_named(
+    scenario: &SourceFile,
+    field: &Spanned<String>,
+    path: &Path,
+    what: &str,
+) -> Result<String, ScenarioErrors> {
+    read_to_string_capped(path, MAX_SOURCE_BYTES).map_err(|e| {
+        vec![(
+            scenario.clone(),
+            error(
+                Code::ScenarioCannotRead,
+                span(field),
+                format!("cannot read {what} `{}`: {e}", path.display()),
+                "paths are relative to the scenario file's folder",
+            ),
+        )]
+    })
+}
+
+/// A number field checked where it is read.
+fn read_number(
+    field: &str,
+    value: &Spanned<f64>,
+    accepts: impl Fn(f64) -> bool,
+    expected: &str,
+    example: &str,
+) -> Result<f64, Diagnostic> {
+    let v = *value.get_ref();
+    if v.is_finite() && accepts(v) {
+        Ok(v)
+    } else {
+        Err(error(
+            Code::ScenarioOutOfRange,
+            span(value),
+            format!("`{field}` is {}, expected {expected}", shown(v)),
+            format!("e.g. `{field} = {example}`"),
+        ))
+    }
+}
+
+fn read_seed(value: &Spanned<toml::Value>) -> Result<u64, Diagnostic> {
+    let expected = format!("a whole number from 0 to {MAX_FILE_SEED}");
+    let out_of_range = |shown: String| {
+        error(
+            Code::ScenarioOutOfRange,
+            span(value),
+            format!("`seed` is {shown}, expected {expected}"),
+            "e.g. `seed = 1` (the `--seed` flag takes any 64-bit seed)",
+        )
+    };
+    match value.get_ref() {
+        toml::Value::Integer(n) => u64::try_from(*n).map_err(|_| out_of_range(n.to_string())),
+        toml::Value::Float(x) => Err(out_of_range(shown(*x))),
+        other => Err(error(
+            Code::ScenarioShape,
+            span(value),
+            format!("`seed` is {}, expected {expected}", kind_of(other)),
+            "e.g. `seed = 1`",
+        )),
+    }
+}
+
+fn kind_of(value: &toml::Value) -> &'static str {
+    match value {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a float",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "an array",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+fn unknown_word(field: &str, value: &Spanned<String>, accepted: &str) -> Diagnostic {
+    error(
+        Code::ScenarioUnknownValue,
+        span(value),
+        format!(
+            "`{field}` is \"{}\", expected {accepted}",
+            value.get_ref().escape_debug()
+        ),
+        Code::ScenarioUnknownValue.help(),
+    )
+}
+
+fn read_policy(value: &Spanned<String>) -> Result<PolicyKind, Diagnostic> {
+    match value.get_ref().as_str() {
+        "first" => Ok(PolicyKind::First),
+        "random" => Ok(PolicyKind::Random),
+        "sensor" => Err(error(
+            Code::ScenarioNotYet,
+            span(value),
+            "`policy` is \"sensor\": the sensor-aware policy is not built yet; use policy = \"first\" or \"random\"",
+            Code::ScenarioNotYet.help(),
+        )),
+        _ => Err(unknown_word(
+            "policy",
+            value,
+            "\"first\" or \"random\" (\"sensor\" is not built yet)",
+        )),
+    }
+}
+
+fn read_timing(value: &Spanned<String>) -> Result<Timing, Diagnostic> {
+    match value.get_ref().as_str() {
+        "async" => Ok(Timing::Async),
+        "ticks" => Ok(Timing::Ticks),
+        _ => Err(unknown_word("timing", value, "\"async\" or \"ticks\"")),
+    }
+}
+
+fn read_plant(value: &Spanned<String>) -> Result<PlantKind, Diagnostic> {
+    match value.get_ref().as_str() {
+        "kinematic" => Ok(PlantKind::Kinematic),
+        "physics" => Err(error(
+            Code::ScenarioNotYet,
+            span(value),
+            "the physics plant is not built yet; use plant = \"kinematic\"",
+            Code::ScenarioNotYet.help(),
+        )),
+        _ => Err(unknown_word(
+            "plant",
+            value,
+            "\"kinematic\" (\"physics\" is not built yet)",
+        )),
+    }
+}
+
+/// The `[[command]]` tables: arrival times finite, within 0 and `stop_after_s`, and never
+/// decreasing. Each with where its name is written.
+fn read_inline(
+    raw: &[RawCommand],
+    stop_after_s: f64,
+) -> Result<Vec<(ScenarioCommand, Span)>, Diagnostic> {
+    let mut commands = Vec::with_capacity(raw.len());
+    let mut previous: Option<(f64, Span)> = None;
+    for command in raw {
+        let at_s = match &command.at_s {
+            Some(at) => {
+                let value = read_number(
+                    "command.at_s",
+                    at,
+                    |v| (0.0..=stop_after_s).contains(&v),
+                    &format!(
+                        "a time from 0 to `stop_after_s` ({} s)",
+                        shown(stop_after_s)
+                    ),
+                    "0.0",
+                )?;
+                if let Some((before, before_at)) = previous {
+                    if value < before {
+                        return Err(Diagnostic::new(
+                            Code::ScenarioOutOfRange,
+                            format!(
+                                "`command.at_s` is {}, earlier than the previous command's {} s; arrival times must not decrease",
+                                shown(value),
+                                shown(before)
+                            ),
+                            Label::new(span(at), "here"),
+                        )
+                        .with_secondary(Label::new(before_at, "the previous arrival"))
+                        .with_help("order the `[[command]]` tables by `at_s`"));
+                    }
+                }
+                previous = Some((value, span(at)));
+                Some(value)
+            }
+            None => None,
+        };
+        commands.push((
+            ScenarioCommand {
+                name: command.name.get_ref().clone(),
+                at_s,
+            },
+            span(&command.name),
+        ));
+    }
+    Ok(commands)
+}
+
+/// The commands of a stream file, each with where it is written: words separated by
+/// whitespace, a `#` starting a comment to the end of its line (as `chauffeur generate` reads
+/// `--commands` and standard input; its reader is private to the binary, so this is the same
+/// rule written again).
+pub fn read_stream(text: &str) -> Vec<(&str, Span)> {
+    let mut commands = Vec::new();
+    let mut line_start = 0;
+    for line in text.split_inclusive('\n') {
+        let content = line.split('#').next().unwrap_or("");
+        let mut offset = 0;
+        for word in content.split_whitespace() {
+            // `split_whitespace` yields subslices of `content`: find each after the last.
+            let at = content[offset..].find(word).map_or(offset, |i| offset + i);
+            offset = at + word.len();
+            commands.push((
+                word,
+                Span::new(line_start + at, line_start + at + word.len()),
+            ));
+        }
+        line_start += line.len();
+    }
+    commands
+}
+
+/// Which names are commands of the system, asked of the system's generator itself (a name is
+/// unknown when a fresh generator ignores it as an unknown command), remembered by name.
+struct KnownCommands<'s> {
+    generator: Option<SystemGenerator<'s, FirstPolicy>>,
+    planner: Vec<String>,
+    seen: HashMap<String, bool>,
+}
+
+impl<'s> KnownCommands<'s> {
+    fn new(system: &'s System) -> KnownCommands<'s> {
+        let generator = SystemGenerator::new(system, Config::default(), FirstPolicy).ok();
+        let planner = generator
+            .as_ref()
+            .map(SystemGenerator::planner_commands)
+            .unwrap_or_default();
+        KnownCommands {
+            generator,
+            planner,
+            seen: HashMap::new(),
+        }
+    }
+
+    /// `Ok` for a command of the system, else the message (with the nearest name) and help.
+    fn check(&mut self, name: &str) -> Result<(), (String, String)> {
+        let known = match self.seen.get(name) {
+            Some(&known) => known,
+            None => {
+                let known = match &mut self.generator {
+                    Some(generator) => {
+                        let fresh = generator.snapshot();
+                        let reaction = generator.react(name);
+                        generator.restore(&fresh);
+                        // A bound exceeded is not an unknown name: the run will say it.
+                        !matches!(reaction, Ok(r) if r.reason() == Some(&SystemIgnore::UnknownCommand))
+                    }
+                    None => self.planner.iter().any(|c| c == name),
+                };
+                self.seen.insert(name.to_string(), known);
+                known
+            }
+        };
+        if known {
+            return Ok(());
+        }
+        let nearest = nearest(name, &self.planner);
+        let message = match nearest {
+            Some(near) => format!(
+                "`{}` is not a command of the system; did you mean `{near}`?",
+                name.escape_debug()
+            ),
+            None => format!("`{}` is not a command of the system", name.escape_debug()),
+        };
+        Err((
+            message,
+            format!("the system's commands are {}", self.planner.join(", ")),
+        ))
+    }
+}
+
+/// The name nearest `name` in edit distance (case ignored), if it is near enough to be a typo
+/// of it: at most a third of the longer name's letters apart (and at least 1). Ties go to
+/// the first in `names`.
+fn nearest<'n>(name: &str, names: &'n [String]) -> Option<&'n str> {
+    let lower: Vec<char> = name.to_lowercase().chars().collect();
+    names
+        .iter()
+        .map(|candidate| {
+            let other: Vec<char> = candidate.to_lowercase().chars().collect();
+            (
+                edit_distance(&lower, &other),
+                lower.len().max(other.len()),
+                candidate,
+            )
+        })
+        .filter(|&(distance, longer, _)| distance <= (longer / 3).max(1))
+        .min_by_key(|&(distance, _, _)| distance)
+        .map(|(_, _, candidate)| candidate.as_str())
+}
+
+/// Edit distance counting insertions, deletions, substitutions and swaps of two neighbours
+/// (`Stpo` is one edit from `Stop`): the optimal-string-alignment distance.
+fn edit_distance(a: &[char], b: &[char]) -> usize {
+    let width = b.len() + 1;
+    let mut d = vec![0usize; (a.len() + 1) * width];
+    for i in 0..=a.len() {
+        d[i * width] = i;
+    }
+    for (j, cell) in d.iter_mut().enumerate().take(width) {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[(i - 1) * width + j] + 1)
+                .min(d[i * width + j - 1] + 1)
+                .min(d[(i - 1) * width + j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[(i - 2) * width + j - 2] + 1);
+            }
+            d[i * width + j] = best;
+        }
+    }
+    d[a.len() * width + b.len()]
+}
+
+#[cfg(test)]
+mod test {
+    use super::*;
+
+    #[test]
+    fn the_nearest_name_is_a_typo_away_or_none() {
+        let names: Vec<String> = ["StartOff", "Accelerate", "Stop", "Park"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        // (typed, suggested)
+        let table: &[(&str, Option<&str>)] = &[
+            ("Acelerate", Some("Accelerate")),
+            ("startoff", Some("StartOff")),
+            ("Stpo", Some("Stop")),
+            ("Prak", Some("Park")),
+            ("Fly", None),
+            ("", None),
+        ];
+        for &(typed, suggested) in table {
+            assert_eq!(nearest(typed, &names), suggested, "{typed}");
+        }
+    }
+
+    #[test]
+    fn a_stream_is_words_with_their_places_and_comments_dropped() {
+        let text = "# a comment\nStartOff  Accelerate # and\n\tStop\n";
+        let words: Vec<(&str, usize, usize)> = read_stream(text)
+            .into_iter()
+            .map(|(w, s)| (w, s.range().start, s.range().end))
+            .collect();
+        assert_eq!(
+            words,
+            vec![
+                ("StartOff", 12, 20),
+                ("Accelerate", 22, 32),
+                ("Stop", 40, 44)
+            ]
+        );
+        assert_eq!(&text[40..44], "Stop");
+    }
+}

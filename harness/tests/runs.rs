@@ -1,0 +1,156 @@
+//! The bundled scenarios on the kinematic plant: each runs with no fault in both timings,
+//! every command accepted and completed; the async timing takes less simulated time than
+//! ticks; the same scenario and seed print the same bytes; the lines say what ran.
+
+use chauffeur_harness::{load_scenario, run, RunOptions, Scenario};
+use chauffeur_interpreter::Timing;
+use std::path::Path;
+
+const BUNDLED: &[&str] = &["start_off", "lane_change", "parking", "emergency_stop"];
+
+fn scenario(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/runs")
+        .join(format!("{name}.toml"));
+    load_scenario(&path).unwrap_or_else(|errors| {
+        panic!(
+            "{name}: {}",
+            errors
+                .iter()
+                .map(|(f, d)| d.header(f))
+                .collect::<Vec<_>>()
+                .join("\n")
+        )
+    })
+}
+
+/// The run's stdout, without the wall-clock figures.
+fn output(scenario: &Scenario, timing: Timing) -> (String, chauffeur_harness::Summary) {
+    let mut out = Vec::new();
+    let options = RunOptions {
+        timing: Some(timing),
+        policy: None,
+        wall_time: false,
+    };
+    let outcome = run(scenario, &options, &mut out, &mut |_| {}).expect("the run starts");
+    (String::from_utf8(out).expect("UTF-8"), outcome.summary)
+}
+
+#[test]
+fn every_bundled_scenario_runs_with_no_fault_in_both_timings_and_async_is_faster() {
+    for name in BUNDLED {
+        let scenario = scenario(name);
+        let (async_out, async_run) = output(&scenario, Timing::Async);
+        let (ticks_out, ticks_run) = output(&scenario, Timing::Ticks);
+        for (timing, out, summary) in [
+            ("async", &async_out, &async_run),
+            ("ticks", &ticks_out, &ticks_run),
+        ] {
+            assert!(summary.success, "{name} {timing}:\n{out}");
+            assert_eq!(summary.faults, 0, "{name} {timing}");
+            assert_eq!(summary.ignored, 0, "{name} {timing}:\n{out}");
+            assert_eq!(summary.commands, scenario.commands.len(), "{name}");
+            assert_eq!(summary.completed, summary.commands, "{name} {timing}");
+            assert!(summary.actions > 0 && summary.comparisons > 0, "{name}");
+            // One line per command, one for the end of input, the summary.
+            let lines: Vec<serde_json::Value> = out
+                .lines()
+                .map(|l| serde_json::from_str(l).expect("JSON"))
+                .collect();
+            assert_eq!(lines.len(), summary.commands + 2, "{name} {timing}");
+            let last = lines.last().unwrap();
+            assert!(last.get("wall_s").is_none() && last.get("real_time_factor").is_none());
+            for line in &lines[..lines.len() - 1] {
+                assert_eq!(line["accepted"], true, "{line}");
+                assert_eq!(line["faults"], serde_json::json!([]), "{line}");
+                let finished = line["finished_s"].as_f64().expect("finished");
+                assert!(finished <= summary.sim_s, "{line}");
+                if let Some(started) = line["started_s"].as_f64() {
+                    assert!(started <= finished, "{line}");
+                    assert!(line["arrived_s"].as_f64().unwrap() <= started, "{line}");
+                }
+            }
+        }
+        assert!(
+            async_run.sim_s < ticks_run.sim_s,
+            "{name}: async {} s, ticks {} s",
+            async_run.sim_s,
+            ticks_run.sim_s
+        );
+    }
+}
+
+#[test]
+fn the_same_scenario_and_seed_print_the_same_bytes() {
+    let scenario = scenario("lane_change");
+    for timing in [Timing::Async, Timing::Ticks] {
+        let (first, _) = output(&scenario, timing);
+        let (second, _) = output(&scenario, timing);
+        assert_eq!(first, second);
+    }
+}
+
+#[test]
+fn a_command_not_valid_now_is_ignored_with_its_reason_and_the_run_goes_on() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/runs/start_off.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("stream = \"../streams/start_off.txt\"", "")
+        + "[[command]]\nname = \"ShiftUp\"\n[[command]]\nname = \"StartOff\"\n";
+    let scenario = chauffeur_harness::parse_scenario(&path, &text).expect("valid");
+    let (out, summary) = output(&scenario, Timing::Async);
+    let first: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    assert_eq!(first["command"], "ShiftUp");
+    assert_eq!(first["accepted"], false);
+    assert_eq!(first["reason"], "not valid now");
+    assert!(first["valid"]
+        .as_array()
+        .unwrap()
+        .contains(&serde_json::json!("StartOff")));
+    assert_eq!(summary.ignored, 1);
+    assert_eq!(summary.completed, 1);
+    assert!(summary.success, "{out}");
+}
+
+#[test]
+fn a_run_that_does_not_finish_in_time_is_a_timeout() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/runs/parking.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("stop_after_s = 600.0", "stop_after_s = 1.0");
+    let scenario = chauffeur_harness::parse_scenario(&path, &text).expect("valid");
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(!summary.success);
+    assert_eq!(summary.end, chauffeur_harness::run::RunEnd::Timeout);
+    assert!((summary.sim_s - 1.0).abs() < 1e-6, "{}", summary.sim_s);
+    // The command under way is written unfinished.
+    let first: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    assert_eq!(first["command"], "StartOff");
+    assert_eq!(first["finished_s"], serde_json::Value::Null);
+}
+
+#[test]
+fn arrival_times_are_kept() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/runs/start_off.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("stream = \"../streams/start_off.txt\"", "")
+        + "[[command]]\nname = \"StartOff\"\nat_s = 0.5\n[[command]]\nname = \"Stop\"\nat_s = 30.0\n";
+    let scenario = chauffeur_harness::parse_scenario(&path, &text).expect("valid");
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(summary.success, "{out}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["arrived_s"], 0.5);
+    assert_eq!(lines[0]["at_s"], 0.5);
+    // Stop waited for its time even though StartOff was done well before.
+    assert!(
+        lines[0]["finished_s"].as_f64().unwrap() < 30.0,
+        "{}",
+        lines[0]
+    );
+    assert_eq!(lines[1]["command"], "Stop", "{out}");
+    assert_eq!(lines[1]["arrived_s"], 30.0);
+}

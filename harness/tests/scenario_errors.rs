@@ -1,0 +1,327 @@
+//! Hostile scenario files as a data table: each a base scenario with one field changed, added
+//! or removed, and the exact header of its error (`file:line:col: error: message [code]`).
+//! Scenarios are written into a scratch folder beside copies of nothing: their paths point at
+//! the bundled cockpit, system and streams by absolute path.
+
+use chauffeur_harness::scenario::{parse_scenario, ScenarioCommand};
+use chauffeur_harness::{load_scenario, PolicyKind};
+use chauffeur_interpreter::Timing;
+use std::path::{Path, PathBuf};
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+/// A scratch folder of this test process.
+fn scratch() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("chauffeur-harness-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The base scenario, `{S}` standing for the bundled scenarios folder.
+const BASE: &str = r#"cockpit = "{S}/cockpit/compact_car.toml"
+system = "{S}/systems/cockpit.toml"
+seed = 1
+policy = "first"
+timing = "async"
+plant = "kinematic"
+stop_after_s = 120.0
+[[command]]
+name = "StartOff"
+at_s = 0.0
+[[command]]
+name = "Accelerate"
+at_s = 2.0
+"#;
+
+fn base() -> String {
+    BASE.replace("{S}", &scenarios().display().to_string())
+}
+
+/// `base` with the line starting `key` replaced by `with` (removed when empty).
+fn with_line(text: &str, key: &str, with: &str) -> String {
+    let mut found = false;
+    let lines: Vec<String> = text
+        .lines()
+        .filter_map(|line| {
+            if !found && line.starts_with(key) {
+                found = true;
+                (!with.is_empty()).then(|| with.to_string())
+            } else {
+                Some(line.to_string())
+            }
+        })
+        .collect();
+    assert!(found, "no line {key}");
+    lines.join("\n") + "\n"
+}
+
+fn header(text: &str) -> String {
+    let path = Path::new("s.toml");
+    match parse_scenario(path, text) {
+        Ok(_) => "ok".to_string(),
+        Err(errors) => {
+            let (file, diagnostic) = &errors[0];
+            diagnostic.header(file)
+        }
+    }
+}
+
+#[test]
+fn the_base_scenario_loads_with_every_field_read() {
+    let scenario = parse_scenario(Path::new("s.toml"), &base()).expect("the base is valid");
+    assert_eq!(scenario.seed, 1);
+    assert_eq!(scenario.policy, PolicyKind::First);
+    assert_eq!(scenario.timing, Timing::Async);
+    assert_eq!(scenario.stop_after_s, 120.0);
+    assert_eq!(
+        scenario.commands,
+        vec![
+            ScenarioCommand {
+                name: "StartOff".into(),
+                at_s: Some(0.0)
+            },
+            ScenarioCommand {
+                name: "Accelerate".into(),
+                at_s: Some(2.0)
+            }
+        ]
+    );
+}
+
+#[test]
+fn hostile_scenarios_get_their_exact_header() {
+    let s = scenarios().display().to_string();
+    // (the line to change, what it becomes ("" removes it), the header expected)
+    let table: Vec<(&str, String, String)> = vec![
+        (
+            "stop_after_s",
+            "stop_after_s = nan".into(),
+            "s.toml:7:16: error: `stop_after_s` is NaN, expected a duration above 0 and at most 86400 s [H002]".into(),
+        ),
+        (
+            "stop_after_s",
+            "stop_after_s = inf".into(),
+            "s.toml:7:16: error: `stop_after_s` is inf, expected a duration above 0 and at most 86400 s [H002]".into(),
+        ),
+        (
+            "stop_after_s",
+            "stop_after_s = -1.0".into(),
+            "s.toml:7:16: error: `stop_after_s` is -1, expected a duration above 0 and at most 86400 s [H002]".into(),
+        ),
+        (
+            "stop_after_s",
+            "stop_after_s = 0".into(),
+            "s.toml:7:16: error: `stop_after_s` is 0, expected a duration above 0 and at most 86400 s [H002]".into(),
+        ),
+        (
+            "stop_after_s",
+            "stop_after_s = 1e300".into(),
+            "s.toml:7:16: error: `stop_after_s` is 1e300, expected a duration above 0 and at most 86400 s [H002]".into(),
+        ),
+        (
+            "stop_after_s",
+            "stop_after_s = \"120\"".into(),
+            "s.toml:7:16: error: `stop_after_s` is a string, expected f64 [H001]".into(),
+        ),
+        (
+            "stop_after_s",
+            "".into(),
+            "s.toml:1:1: error: missing field `stop_after_s` [H001]".into(),
+        ),
+        (
+            "seed",
+            "seed = -1".into(),
+            "s.toml:3:8: error: `seed` is -1, expected a whole number from 0 to 9223372036854775807 [H002]".into(),
+        ),
+        (
+            "seed",
+            "seed = 1e300".into(),
+            "s.toml:3:8: error: `seed` is 1e300, expected a whole number from 0 to 9223372036854775807 [H002]".into(),
+        ),
+        (
+            "seed",
+            "seed = nan".into(),
+            "s.toml:3:8: error: `seed` is NaN, expected a whole number from 0 to 9223372036854775807 [H002]".into(),
+        ),
+        (
+            "seed",
+            "seed = \"one\"".into(),
+            "s.toml:3:8: error: `seed` is a string, expected a whole number from 0 to 9223372036854775807 [H001]".into(),
+        ),
+        (
+            "seed",
+            "sed = 1".into(),
+            "s.toml:3:1: error: unknown field `sed`, expected one of `cockpit`, `system`, `disturbance`, `seed`, `policy`, `timing`, `plant`, `stop_after_s`, `command`, `stream` [H001]".into(),
+        ),
+        (
+            "policy",
+            "policy = \"sensor\"".into(),
+            "s.toml:4:10: error: `policy` is \"sensor\": the sensor-aware policy is not built yet; use policy = \"first\" or \"random\" [H004]".into(),
+        ),
+        (
+            "policy",
+            "policy = \"best\"".into(),
+            "s.toml:4:10: error: `policy` is \"best\", expected \"first\" or \"random\" (\"sensor\" is not built yet) [H003]".into(),
+        ),
+        (
+            "policy",
+            "policy = 3".into(),
+            "s.toml:4:10: error: `policy` is an integer, expected a string [H001]".into(),
+        ),
+        (
+            "timing",
+            "timing = \"sync\"".into(),
+            "s.toml:5:10: error: `timing` is \"sync\", expected \"async\" or \"ticks\" [H003]".into(),
+        ),
+        (
+            "plant",
+            "plant = \"physics\"".into(),
+            "s.toml:6:9: error: the physics plant is not built yet; use plant = \"kinematic\" [H004]".into(),
+        ),
+        (
+            "plant",
+            "".into(),
+            "s.toml:1:1: error: missing field `plant` [H001]".into(),
+        ),
+        (
+            "name = \"Accelerate\"",
+            "name = \"Acelerate\"".into(),
+            "s.toml:12:8: error: `Acelerate` is not a command of the system; did you mean `Accelerate`? [H010]".into(),
+        ),
+        (
+            "name = \"Accelerate\"",
+            "name = \"Fly\"".into(),
+            "s.toml:12:8: error: `Fly` is not a command of the system [H010]".into(),
+        ),
+        (
+            "name = \"Accelerate\"",
+            "nme = \"Accelerate\"".into(),
+            "s.toml:12:1: error: unknown field `nme`, expected `name` or `at_s` [H001]".into(),
+        ),
+        (
+            "at_s = 2.0",
+            "at_s = -1.0".into(),
+            "s.toml:13:8: error: `command.at_s` is -1, expected a time from 0 to `stop_after_s` (120 s) [H002]".into(),
+        ),
+        (
+            "at_s = 2.0",
+            "at_s = nan".into(),
+            "s.toml:13:8: error: `command.at_s` is NaN, expected a time from 0 to `stop_after_s` (120 s) [H002]".into(),
+        ),
+        (
+            "at_s = 2.0",
+            "at_s = 500.0".into(),
+            "s.toml:13:8: error: `command.at_s` is 500, expected a time from 0 to `stop_after_s` (120 s) [H002]".into(),
+        ),
+        (
+            "at_s = 0.0",
+            "at_s = 3.0".into(),
+            "s.toml:13:8: error: `command.at_s` is 2, earlier than the previous command's 3 s; arrival times must not decrease [H002]".into(),
+        ),
+        (
+            "cockpit",
+            "cockpit = \"missing.toml\"".into(),
+            "s.toml:1:11: error: cannot read the cockpit file `missing.toml`: No such file or directory (os error 2) [H000]".into(),
+        ),
+        (
+            "cockpit",
+            format!("cockpit = \"{s}/systems/cockpit.toml\""),
+            format!("{s}/systems/cockpit.toml:9:1: error: unknown field `central`, expected one of `robot`, `seat`, `wheel`, `pedals`, `gear_lever`, `stalk`, `handbrake` [P001]"),
+        ),
+        (
+            "system",
+            format!("system = \"{s}/streams/parking.txt\""),
+            format!("{s}/streams/parking.txt:2:9: error: expected `.`, `=` [G030]"),
+        ),
+        (
+            "system",
+            "system = 5".into(),
+            "s.toml:2:10: error: `system` is an integer, expected a string [H001]".into(),
+        ),
+        (
+            "seed",
+            format!("seed = 1\ndisturbance = \"{s}/cockpit/compact_car.toml\""),
+            format!("{s}/cockpit/compact_car.toml:5:1: error: unknown field `robot`, expected one of `duration_s`, `road`, `sweep`, `acceleration`, `impulse` [P010]"),
+        ),
+        (
+            "seed",
+            format!("seed = 1\nstream = \"{s}/streams/parking.txt\""),
+            "s.toml:4:10: error: both `stream` and `[[command]]` are given [H001]".into(),
+        ),
+    ];
+    let mut wrong = Vec::new();
+    for (key, with, expected) in &table {
+        let text = with_line(&base(), key, with);
+        let found = header(&text);
+        if &found != expected {
+            wrong.push(format!(
+                "{key} -> {with}\n  expected {expected}\n  found    {found}"
+            ));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn stream_errors_are_in_the_stream_file() {
+    let dir = scratch();
+    let stream = dir.join("typo.txt");
+    std::fs::write(
+        &stream,
+        "# a typo on line 3\nStartOff\n  Acelerate  # here\n",
+    )
+    .unwrap();
+    let text = format!(
+        "{}stream = \"typo.txt\"\n",
+        base().split("[[command]]").next().unwrap()
+    );
+    let scenario = dir.join("typo.toml");
+    std::fs::write(&scenario, &text).unwrap();
+    let errors = load_scenario(&scenario).unwrap_err();
+    let (file, diagnostic) = &errors[0];
+    assert_eq!(
+        diagnostic.header(file),
+        format!(
+            "{}:3:3: error: `Acelerate` is not a command of the system; did you mean `Accelerate`? [H010]",
+            stream.display()
+        )
+    );
+    std::fs::write(&stream, "# nothing\n\n").unwrap();
+    let errors = load_scenario(&scenario).unwrap_err();
+    let (file, diagnostic) = &errors[0];
+    assert_eq!(
+        diagnostic.header(file),
+        format!(
+            "{}:8:10: error: the stream `{}` holds no command [H011]",
+            scenario.display(),
+            stream.display()
+        )
+    );
+}
+
+#[test]
+fn a_missing_or_unreadable_scenario_says_so() {
+    let errors = load_scenario(Path::new("/nonexistent/s.toml")).unwrap_err();
+    let (file, diagnostic) = &errors[0];
+    assert_eq!(
+        diagnostic.header(file),
+        "/nonexistent/s.toml:1:1: error: cannot read the scenario file: No such file or directory (os error 2) [H000]"
+    );
+    let errors = load_scenario(Path::new("/dev/zero")).unwrap_err();
+    let (file, diagnostic) = &errors[0];
+    assert_eq!(
+        diagnostic.header(file),
+        "/dev/zero:1:1: error: cannot read the scenario file: larger than the 16 MiB (16777216 bytes) accepted for an input file [H000]"
+    );
+}
+
+#[test]
+fn neither_stream_nor_commands_is_refused() {
+    let text = base().split("[[command]]").next().unwrap().to_string();
+    assert_eq!(
+        header(&text),
+        "s.toml:1:1: error: no commands: neither `stream` nor `[[command]]` is given [H001]"
+    );
+}

@@ -1,0 +1,60 @@
+//! `chauffeur run SCENARIO.toml`: a scenario's closed-loop run (the harness crate does it).
+//!
+//! Glue only: the scenario is loaded (errors drawn on standard error, exit 1), the flags
+//! replace its seed, policy or timing, the run's JSON lines go to standard output and its
+//! progress to standard error. Exit 0 when every accepted command ran with no fault, 1 on a
+//! fault, a timeout or a bad scenario.
+
+use crate::output::Failure;
+use chauffeur_harness::run::RunFailure;
+use chauffeur_harness::{load_scenario, run as run_scenario, PolicyKind, RunOptions};
+use chauffeur_interpreter::Timing;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The flags of `chauffeur run`.
+pub struct Flags {
+    pub seed: Option<u64>,
+    pub policy: Option<PolicyKind>,
+    pub timing: Option<Timing>,
+    pub wall_time: bool,
+}
+
+pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
+    let scenario = load_scenario(file).map_err(|errors| {
+        let drawn = chauffeur_grammar::render_capped(errors.iter().map(|(f, d)| (f, d)));
+        Failure::Diagnostic(drawn.join("\n\n"))
+    })?;
+    let scenario = match flags.seed {
+        Some(seed) => scenario.with_seed(seed).map_err(|errors| {
+            let drawn = chauffeur_grammar::render_capped(errors.iter().map(|(f, d)| (f, d)));
+            Failure::Diagnostic(drawn.join("\n\n"))
+        })?,
+        None => scenario,
+    };
+    if let Some(disturbance) = &scenario.disturbance {
+        crate::output::note(&format!(
+            "chauffeur run: note: the kinematic plant has no car body: the disturbance `{}` is checked, not applied",
+            disturbance.path.display()
+        ));
+    }
+    let options = RunOptions {
+        timing: flags.timing,
+        policy: flags.policy,
+        wall_time: flags.wall_time,
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let outcome = run_scenario(&scenario, &options, &mut out, &mut |line: &str| {
+        crate::output::note(line)
+    })
+    .map_err(|failure| match failure {
+        RunFailure::Start(error) => Failure::Message(error.to_string()),
+        RunFailure::Output(error) => Failure::from(error),
+    })?;
+    Ok(if outcome.summary.success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,140 @@
+//! `chauffeur run`'s exit codes and output as a caller sees them: 0 for a run with no fault,
+//! 1 for a timeout or a scenario with errors (before anything runs), 2 for bad usage; the same
+//! scenario and seed give the same standard output with `--no-wall-time`.
+
+use std::process::{Command, Output};
+
+fn chauffeur(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_chauffeur"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run chauffeur")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn scratch(name: &str, contents: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("chauffeur-cli-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
+
+#[test]
+fn a_clean_run_exits_0_with_a_summary_last() {
+    let out = chauffeur(&["run", "scenarios/runs/start_off.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(stdout.lines().last().expect("a summary")).expect("JSON");
+    assert_eq!(summary["scenario"], "scenarios/runs/start_off.toml");
+    assert_eq!(summary["success"], true);
+    assert_eq!(summary["faults"], 0);
+    assert!(summary["wall_s"].as_f64().is_some_and(|w| w > 0.0));
+    assert!(summary["real_time_factor"]
+        .as_f64()
+        .is_some_and(|r| r > 0.0));
+    assert!(summary["controller_cycle_p99_us"].as_f64().is_some());
+    // Progress on standard error, plain lines.
+    assert!(
+        text(&out.stderr).contains("command 1/8 StartOff accepted"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
+fn the_same_scenario_and_seed_print_the_same_bytes_without_wall_time() {
+    let args = [
+        "run",
+        "scenarios/runs/lane_change.toml",
+        "--policy",
+        "random",
+        "--seed",
+        "7",
+        "--timing",
+        "ticks",
+        "--no-wall-time",
+    ];
+    let (first, second) = (chauffeur(&args), chauffeur(&args));
+    assert_eq!(first.status.code(), Some(0), "{}", text(&first.stderr));
+    assert_eq!(first.stdout, second.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(text(&first.stdout).lines().last().unwrap()).unwrap();
+    assert_eq!(summary["policy"], "random");
+    assert_eq!(summary["timing"], "ticks");
+    assert_eq!(summary["seed"], 7);
+    assert!(summary.get("wall_s").is_none());
+}
+
+#[test]
+fn a_timeout_exits_1() {
+    let scenario = std::fs::read_to_string("scenarios/runs/parking.toml")
+        .unwrap()
+        .replace("stop_after_s = 600.0", "stop_after_s = 2.0")
+        .replace("../", &format!("{}/scenarios/", env!("CARGO_MANIFEST_DIR")));
+    let path = scratch("timeout.toml", &scenario);
+    let out = chauffeur(&["run", path.to_str().unwrap(), "--no-wall-time"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(text(&out.stdout).lines().last().unwrap()).unwrap();
+    assert_eq!(summary["end"], "timeout");
+    assert_eq!(summary["success"], false);
+}
+
+#[test]
+fn a_bad_scenario_exits_1_before_anything_runs() {
+    let scenario = std::fs::read_to_string("scenarios/runs/lane_change.toml")
+        .unwrap()
+        .replace("name = \"ShiftUp\"", "name = \"ShiftUpp\"")
+        .replace("../", &format!("{}/scenarios/", env!("CARGO_MANIFEST_DIR")));
+    let path = scratch("typo.toml", &scenario);
+    let out = chauffeur(&["run", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty(), "{}", text(&out.stdout));
+    let stderr = text(&out.stderr);
+    let line = scenario
+        .lines()
+        .position(|l| l.contains("ShiftUpp"))
+        .unwrap()
+        + 1;
+    assert!(
+        stderr.starts_with(&format!(
+            "{}:{line}:8: error: `ShiftUpp` is not a command of the system; did you mean `ShiftUp`? [H010]\n",
+            path.display()
+        )),
+        "{stderr}"
+    );
+    let missing = chauffeur(&["run", "scenarios/runs/no_such.toml"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(
+        text(&missing.stderr).starts_with(
+            "scenarios/runs/no_such.toml:1:1: error: cannot read the scenario file: No such file or directory (os error 2) [H000]\n"
+        ),
+        "{}",
+        text(&missing.stderr)
+    );
+    assert!(missing.stdout.is_empty());
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    for args in [
+        vec!["run"],
+        vec!["run", "scenarios/runs/start_off.toml", "--timing", "sync"],
+        vec!["run", "scenarios/runs/start_off.toml", "--policy", "sensor"],
+        vec!["run", "scenarios/runs/start_off.toml", "--seed", "-1"],
+    ] {
+        let out = chauffeur(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+    }
+}
