@@ -5,8 +5,8 @@
 //! ([`PlannedTask::from_reaction`]) and pushed to the [`Executor`], which starts and steps
 //! the execution modules and advances the plant. A command with `at_s` arrives then; one
 //! without, at the first period after the previous command's task has finished (at once if
-//! the previous was ignored). Once the last command has arrived the generator finishes (end
-//! of input) and what it emits runs as one more task. An ignored command is reported with its
+//! the previous was ignored). The end of input comes the same way after the last command:
+//! the generator finishes and what it emits runs as one more task. An ignored command is reported with its
 //! reason, as `chauffeur generate` does, and the run goes on; a fault stops it; so does
 //! reaching `stop_after_s` with work left (a timeout).
 //!
@@ -113,6 +113,10 @@ pub enum CommandOutcome {
         /// The reason's details.
         #[serde(flatten)]
         detail: IgnoreDetail,
+        /// Always empty: nothing was dispatched.
+        dispatched: [&'static str; 0],
+        /// Always empty: nothing was emitted.
+        terminals: [&'static str; 0],
     },
     /// The system accepted it: its terminals ran (or were running when the run stopped).
     Accepted(Execution),
@@ -448,6 +452,8 @@ pub fn run(
                                         }
                                     }
                                 },
+                                dispatched: [],
+                                terminals: [],
                             },
                         },
                     )?;
@@ -455,7 +461,11 @@ pub fn run(
                 }
             }
         }
-        if next == commands.len() && !finished_input {
+        // The end of input comes as a command without `at_s` would.
+        if next == commands.len()
+            && !finished_input
+            && previous_task.is_none_or(|task| executor.task_finished(task))
+        {
             finished_input = true;
             let ending = generator.finish().map_err(|e| {
                 RunFailure::Start(RunError(format!("at end of input at {now:.3} s: {e}")))
@@ -483,6 +493,8 @@ pub fn run(
         match executor.step(&mut plant) {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
+            // Everything has arrived and finished: what is left is writing it.
+            Progress::Idle if next == commands.len() => continue,
             Progress::Idle => {
                 // Waiting for a command to arrive: time goes on, the limbs hold still.
                 let events = plant.advance(dt);
