@@ -13,6 +13,7 @@ chauffeur_diagnostics::code_table! {
     ScenarioUnknownValue = "H003", Error, "A `policy`, `timing` or `plant` that is not one of the accepted words.";
     ScenarioNotYet = "H004", Error, "A value that is planned but not built yet (`policy = \"sensor\"`, `plant = \"physics\"`).";
     ScenarioSystem = "H005", Error, "The system the scenario names has no bindings (a run needs to know what its terminals do).";
+    PlantCannotTake = "H006", Error, "The plant cannot take the cockpit as it is (the kinematic plant has one arm for the three pedals).";
     UnknownCommand = "H010", Error, "A command (in `[[command]]` or in the stream) that the system does not have.";
     EmptyCommands = "H011", Error, "No command to run: an empty `[[command]]` list or a stream with none.";
 }

@@ -6,6 +6,7 @@
 //!   the time limit and the planner commands (inline or from a stream file) — every field
 //!   checked where it is read, every error `file:line:col` naming the field;
 //! - [`diagnostic`]: the codes (`H0xx`) of what can be wrong in a scenario or its stream;
+//! - [`geometry`]: the kinematic plant's geometry from the scenario's cockpit file;
 //! - [`run`]: a scenario run on the kinematic plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
 //!   a summary).
@@ -17,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod diagnostic;
+pub mod geometry;
 pub mod run;
 pub mod scenario;
 

@@ -312,7 +312,10 @@ pub fn run(
     let wall_start = Instant::now();
     let system = &scenario.system;
     let bindings = &scenario.bindings;
-    let mut plant = KinematicPlant::new(KinematicConfig::default());
+    let mut plant = KinematicPlant::new(KinematicConfig {
+        geometry: scenario.geometry.clone(),
+        ..KinematicConfig::default()
+    });
     let config = ExecConfig {
         timing,
         max_duration_s: scenario.stop_after_s,

@@ -24,12 +24,14 @@
 //! This module reads and checks; it runs nothing ([`crate::run`] does).
 
 use crate::diagnostic::Code;
+use crate::geometry::kinematic_geometry;
 use chauffeur_diagnostics::{
     read_to_string_capped, toml_message, Diagnostic, Label, SourceFile, Span, MAX_SOURCE_BYTES,
 };
 use chauffeur_grammar::generator::{Config, FirstPolicy};
 use chauffeur_grammar::system::{check_system_source, System, SystemGenerator, SystemIgnore};
 use chauffeur_interpreter::exec::Timing;
+use chauffeur_interpreter::plant::CockpitGeometry;
 use chauffeur_interpreter::{bindings_of, BindingSet};
 use chauffeur_physics::cockpit::{parse_cockpit, CockpitConfig};
 use chauffeur_physics::disturbance::{load_disturbance, parse_disturbance, Disturbance};
@@ -122,6 +124,8 @@ pub struct Scenario {
     pub cockpit_path: PathBuf,
     /// The cockpit.
     pub cockpit: CockpitConfig,
+    /// Its geometry, as the kinematic plant takes it.
+    pub geometry: CockpitGeometry,
     /// The grammar system.
     pub system: System,
     /// Its bindings.
@@ -271,6 +275,14 @@ pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioError
     let cockpit_text = read_named(&file, &raw.cockpit, &cockpit_path, "the cockpit file")?;
     let cockpit = parse_cockpit(&cockpit_path.display().to_string(), &cockpit_text)
         .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+    let geometry = kinematic_geometry(&cockpit).map_err(|why| {
+        here(error(
+            Code::PlantCannotTake,
+            span(&raw.cockpit),
+            why,
+            "give the three pedals the same `arm_length_m` and `arm_angle_rad`, or wait for the physics plant",
+        ))
+    })?;
     let system_path = base.join(raw.system.get_ref());
     let system_text = read_named(&file, &raw.system, &system_path, "the system file")?;
     let system = check_system_source(
@@ -364,6 +376,7 @@ pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioError
         path: path.to_path_buf(),
         cockpit_path,
         cockpit,
+        geometry,
         system,
         bindings,
         disturbance,

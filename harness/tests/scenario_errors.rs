@@ -325,3 +325,27 @@ fn neither_stream_nor_commands_is_refused() {
         "s.toml:1:1: error: no commands: neither `stream` nor `[[command]]` is given [H001]"
     );
 }
+
+#[test]
+fn a_cockpit_the_kinematic_plant_cannot_take_is_refused_at_the_field() {
+    let dir = scratch();
+    let cockpit = std::fs::read_to_string(scenarios().join("cockpit/compact_car.toml")).unwrap();
+    // The clutch's arm (the third `arm_length_m`) longer than the others.
+    let at = cockpit.rfind("arm_length_m = 0.22").unwrap();
+    let changed = format!(
+        "{}arm_length_m = 0.25{}",
+        &cockpit[..at],
+        &cockpit[at + "arm_length_m = 0.22".len()..]
+    );
+    let path = dir.join("long_clutch.toml");
+    std::fs::write(&path, changed).unwrap();
+    let text = with_line(
+        &base(),
+        "cockpit",
+        &format!("cockpit = \"{}\"", path.display()),
+    );
+    assert_eq!(
+        header(&text),
+        "s.toml:1:11: error: the kinematic plant takes one pedal arm for the three pedals, and this cockpit's differ (arm_length_m 0.22, 0.22, 0.25; arm_angle_rad 0.771, 0.771, 0.771) [H006]"
+    );
+}
