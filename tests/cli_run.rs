@@ -138,3 +138,44 @@ fn bad_usage_exits_2() {
         );
     }
 }
+
+#[test]
+fn a_fault_exits_1_with_the_fault_on_its_commands_line() {
+    // Bindings with `wheel.PL1`'s place on the rim left out: the kinematic plant has no such
+    // point, so the left hand's first grab is a fault.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let bindings = std::fs::read_to_string(root.join("bindings/cockpit.toml")).unwrap();
+    let pl1 = bindings.find("terminal = \"wheel.PL1\"").unwrap();
+    let angle = pl1 + bindings[pl1..].find("rim_angle_deg = 90.0\n").unwrap();
+    let bindings = format!(
+        "{}{}",
+        &bindings[..angle],
+        &bindings[angle + "rim_angle_deg = 90.0\n".len()..]
+    );
+    let bindings = scratch("fault_bindings.toml", &bindings);
+    let system = std::fs::read_to_string(root.join("systems/cockpit.toml"))
+        .unwrap()
+        .replace("../grammars", &root.join("grammars").display().to_string())
+        .replace("../bindings/cockpit.toml", &bindings.display().to_string());
+    let system = scratch("fault_system.toml", &system);
+    let scenario = std::fs::read_to_string("scenarios/runs/parking.toml")
+        .unwrap()
+        .replace("../", &format!("{}/", root.display()))
+        .replace(
+            &format!("{}/systems/cockpit.toml", root.display()),
+            &system.display().to_string(),
+        );
+    let path = scratch("fault.toml", &scenario);
+    let out = chauffeur(&["run", path.to_str().unwrap(), "--no-wall-time"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let lines: Vec<serde_json::Value> = text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["command"], "StartOff");
+    assert_eq!(
+        lines[0]["faults"][0],
+        "at 0.000 s, wheel.PL1: left_hand cannot grasp the wheel: no such point for this limb"
+    );
+    assert_eq!(lines.last().unwrap()["end"], "fault");
+}

@@ -154,3 +154,57 @@ fn arrival_times_are_kept() {
     assert_eq!(lines[1]["command"], "Stop", "{out}");
     assert_eq!(lines[1]["arrived_s"], 30.0);
 }
+
+/// A scenario whose bindings leave `wheel.PL1`'s place on the rim out: the kinematic plant has
+/// no such point, so the first grab of the left hand is a fault.
+fn faulty_scenario() -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let dir = std::env::temp_dir().join(format!("chauffeur-harness-fault-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bindings = std::fs::read_to_string(root.join("bindings/cockpit.toml")).unwrap();
+    let pl1 = bindings.find("terminal = \"wheel.PL1\"").unwrap();
+    let angle = pl1 + bindings[pl1..].find("rim_angle_deg = 90.0\n").unwrap();
+    let bindings = format!(
+        "{}{}",
+        &bindings[..angle],
+        &bindings[angle + "rim_angle_deg = 90.0\n".len()..]
+    );
+    std::fs::write(dir.join("bindings.toml"), bindings).unwrap();
+    let grammars = root.join("grammars").display().to_string();
+    let system = std::fs::read_to_string(root.join("systems/cockpit.toml"))
+        .unwrap()
+        .replace("../grammars", &grammars)
+        .replace("../bindings/cockpit.toml", "bindings.toml");
+    std::fs::write(dir.join("system.toml"), system).unwrap();
+    let scenario = format!(
+        "cockpit = \"{}\"\nsystem = \"system.toml\"\nseed = 1\npolicy = \"first\"\ntiming = \"async\"\nplant = \"kinematic\"\nstop_after_s = 60.0\nstream = \"{}\"\n",
+        root.join("cockpit/compact_car.toml").display(),
+        root.join("streams/parking.txt").display()
+    );
+    let path = dir.join("fault.toml");
+    std::fs::write(&path, scenario).unwrap();
+    load_scenario(&path).unwrap_or_else(|errors| panic!("{:?}", errors[0].1))
+}
+
+#[test]
+fn a_fault_stops_the_run_and_is_written_on_its_commands_line() {
+    let scenario = faulty_scenario();
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(!summary.success);
+    assert_eq!(summary.end, chauffeur_harness::run::RunEnd::Fault);
+    assert_eq!(summary.faults, 1);
+    assert_eq!(summary.arrived, 1, "the run stops at the first command");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert_eq!(lines[0]["command"], "StartOff");
+    assert_eq!(lines[0]["finished_s"], serde_json::Value::Null);
+    assert_eq!(
+        lines[0]["faults"],
+        serde_json::json!([
+            "at 0.000 s, wheel.PL1: left_hand cannot grasp the wheel: no such point for this limb"
+        ])
+    );
+}
