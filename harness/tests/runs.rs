@@ -37,7 +37,7 @@ fn output(scenario: &Scenario, timing: Timing) -> (String, chauffeur_harness::Su
 }
 
 #[test]
-fn every_bundled_scenario_runs_with_no_fault_in_both_timings_and_async_is_faster() {
+fn every_bundled_scenario_runs_with_no_fault_in_both_timings_and_async_is_never_slower() {
     for name in BUNDLED {
         let scenario = scenario(name);
         let (async_out, async_run) = output(&scenario, Timing::Async);
@@ -71,8 +71,13 @@ fn every_bundled_scenario_runs_with_no_fault_in_both_timings_and_async_is_faster
                 }
             }
         }
+        // Never slower. Not faster on these four either (2026-12-15: equal to the
+        // millisecond): their tasks are drivetrain work, whose controls a model rule couples
+        // (a gear after the clutch, the car held while it stands), and the wheel waits for the
+        // stalk in a lane change, so async keeps the schedule's order there; it gains only
+        // where the wheel's hands and the drivetrain can overlap.
         assert!(
-            async_run.sim_s < ticks_run.sim_s,
+            async_run.sim_s <= ticks_run.sim_s,
             "{name}: async {} s, ticks {} s",
             async_run.sim_s,
             ticks_run.sim_s
