@@ -572,36 +572,41 @@ fn a_run_longer_than_its_limit_stops_with_a_fault() {
     );
 }
 
-/// A kinematic plant whose clock is stuck.
-struct StuckClock(KinematicPlant);
+/// A kinematic plant whose clock advances by `step_s` a step, whatever the period asked (0:
+/// stuck).
+struct OddClock {
+    plant: KinematicPlant,
+    step_s: f64,
+    now_s: f64,
+}
 
-impl Plant for StuckClock {
+impl Plant for OddClock {
     fn time_s(&self) -> f64 {
-        0.0
+        self.now_s
     }
     fn geometry(&self) -> &CockpitGeometry {
-        self.0.geometry()
+        self.plant.geometry()
     }
     fn limb(&self, limb: Limb) -> LimbState {
-        self.0.limb(limb)
+        self.plant.limb(limb)
     }
     fn limits(&self, limb: Limb) -> LimbLimits {
-        self.0.limits(limb)
+        self.plant.limits(limb)
     }
     fn grasp(&self, limb: Limb) -> Grasp {
-        self.0.grasp(limb)
+        self.plant.grasp(limb)
     }
     fn contact_force_n(&self, limb: Limb) -> f64 {
-        self.0.contact_force_n(limb)
+        self.plant.contact_force_n(limb)
     }
     fn controls(&self) -> ControlReading {
-        self.0.controls()
+        self.plant.controls()
     }
     fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
-        self.0.grab_site(control, grip)
+        self.plant.grab_site(control, grip)
     }
     fn command(&mut self, limb: Limb, command: LimbCommand) {
-        self.0.command(limb, command)
+        self.plant.command(limb, command)
     }
     fn request_grasp(
         &mut self,
@@ -609,29 +614,36 @@ impl Plant for StuckClock {
         control: Control,
         grip: &Grip,
     ) -> Result<(), GraspRefusal> {
-        self.0.request_grasp(limb, control, grip)
+        self.plant.request_grasp(limb, control, grip)
     }
     fn release(&mut self, limb: Limb) {
-        self.0.release(limb)
+        self.plant.release(limb)
     }
     fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
-        self.0.advance(dt_s)
+        self.now_s += self.step_s;
+        self.plant.advance(dt_s)
     }
 }
 
 #[test]
-fn a_plant_whose_time_stands_still_is_a_fault_not_a_hang() {
+fn a_plant_whose_time_stands_still_creeps_or_jumps_is_a_fault_not_a_hang() {
     let (_, bindings) = load();
     let plan = plan(&bindings, None, &["wheel.PL1"]);
-    let mut plant = StuckClock(KinematicPlant::new(KinematicConfig::default()));
-    let report = run(&plan, &bindings, &mut plant, Timing::Async);
-    let [fault] = report.faults.as_slice() else {
-        panic!("{:?}", report.faults)
-    };
-    assert_eq!(
-        fault.to_string(),
-        "at 0.000 s, -: the plant went unstable: its time went from 0 s to 0 s in a step of 0.01 s"
-    );
+    for (step_s, after) in [(0.0, "0"), (1e-9, "0.000000001"), (1.0, "1")] {
+        let mut plant = OddClock {
+            plant: KinematicPlant::new(KinematicConfig::default()),
+            step_s,
+            now_s: 0.0,
+        };
+        let report = run(&plan, &bindings, &mut plant, Timing::Async);
+        let [fault] = report.faults.as_slice() else {
+            panic!("{:?}", report.faults)
+        };
+        assert_eq!(
+            fault.to_string(),
+            format!("at 0.000 s, -: the plant went unstable: its time went from 0 s to {after} s in a step of 0.01 s")
+        );
+    }
 }
 
 #[test]

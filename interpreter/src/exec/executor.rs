@@ -560,7 +560,16 @@ impl<'b> Executor<'b> {
         }
         let events = plant.advance(dt);
         self.period += 1;
-        if plant.time_s().partial_cmp(&now) != Some(std::cmp::Ordering::Greater) {
+        // The plant's time must advance by about a period: standing still, creeping (a run
+        // that would never reach its time limit) or jumping is a broken plant, not a run.
+        let advanced = plant.time_s() - now;
+        if !matches!(
+            advanced.partial_cmp(&(0.5 * dt)),
+            Some(std::cmp::Ordering::Greater)
+        ) || !matches!(
+            advanced.partial_cmp(&(1.5 * dt)),
+            Some(std::cmp::Ordering::Less)
+        ) {
             let what = format!(
                 "its time went from {now} s to {} s in a step of {dt} s",
                 plant.time_s()
