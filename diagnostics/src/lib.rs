@@ -9,7 +9,8 @@
 //!
 //! It also holds the one way input files are read, [`read_to_string_capped`]: an input larger
 //! than a stated cap is refused before it is read whole, so `/dev/zero` or a runaway file
-//! cannot exhaust memory.
+//! cannot exhaust memory. And the one check a number read from a file gets where it is read,
+//! [`checked_number`] (finite, in the field's range; shown by [`shown_number`]).
 //!
 //! ```
 //! use chauffeur_diagnostics::{Code, Diagnostic, Label, Severity, SourceFile, Span};
@@ -24,6 +25,7 @@
 mod code_table;
 mod diagnostic;
 mod excerpt;
+mod number;
 mod read;
 mod source;
 mod toml_message;
@@ -32,6 +34,7 @@ pub use diagnostic::{
     render_capped, Code, Diagnostic, Label, Severity, MAX_DRAWN_LABELS, MAX_PER_CODE,
 };
 pub use excerpt::{escape_controls, MAX_COLUMNS};
+pub use number::{checked_number, shown_number};
 pub use read::{read_to_string_capped, MAX_SOURCE_BYTES};
 pub use source::{SourceFile, Span};
 pub use toml_message::{toml_message, TomlMessage};

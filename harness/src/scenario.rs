@@ -189,16 +189,6 @@ fn error(code: Code, at: Span, message: impl Into<String>, help: impl Into<Strin
     Diagnostic::new(code, message, Label::new(at, "here")).with_help(help)
 }
 
-/// A number as a message shows it: plain when it reads well, in exponent form when huge or tiny.
-fn shown(value: f64) -> String {
-    let magnitude = value.abs();
-    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e7).contains(&magnitude) {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
-    }
-}
-
 /// Reads a scenario file (at most [`MAX_SOURCE_BYTES`]) and everything it names.
 pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioErrors> {
     let shown_path = path.display().to_string();
@@ -418,17 +408,15 @@ fn read_number(
     expected: &str,
     example: &str,
 ) -> Result<f64, Diagnostic> {
-    let v = *value.get_ref();
-    if v.is_finite() && accepts(v) {
-        Ok(v)
-    } else {
-        Err(error(
-            Code::ScenarioOutOfRange,
-            span(value),
-            format!("`{field}` is {}, expected {expected}", shown(v)),
-            format!("e.g. `{field} = {example}`"),
-        ))
-    }
+    chauffeur_diagnostics::checked_number(
+        Code::ScenarioOutOfRange,
+        field,
+        *value.get_ref(),
+        span(value),
+        accepts,
+        expected,
+        example,
+    )
 }
 
 fn read_seed(value: &Spanned<toml::Value>) -> Result<u64, Diagnostic> {
@@ -443,7 +431,7 @@ fn read_seed(value: &Spanned<toml::Value>) -> Result<u64, Diagnostic> {
     };
     match value.get_ref() {
         toml::Value::Integer(n) => u64::try_from(*n).map_err(|_| out_of_range(n.to_string())),
-        toml::Value::Float(x) => Err(out_of_range(shown(*x))),
+        toml::Value::Float(x) => Err(out_of_range(chauffeur_diagnostics::shown_number(*x))),
         other => Err(error(
             Code::ScenarioShape,
             span(value),
@@ -537,7 +525,7 @@ fn read_inline(
                     |v| (0.0..=stop_after_s).contains(&v),
                     &format!(
                         "a time from 0 to `stop_after_s` ({} s)",
-                        shown(stop_after_s)
+                        chauffeur_diagnostics::shown_number(stop_after_s)
                     ),
                     "0.0",
                 )?;
@@ -547,8 +535,8 @@ fn read_inline(
                             Code::ScenarioOutOfRange,
                             format!(
                                 "`command.at_s` is {}, earlier than the previous command's {} s; arrival times must not decrease",
-                                shown(value),
-                                shown(before)
+                                chauffeur_diagnostics::shown_number(value),
+                                chauffeur_diagnostics::shown_number(before)
                             ),
                             Label::new(span(at), "here"),
                         )

@@ -146,16 +146,6 @@ fn error(code: Code, at: Span, message: impl Into<String>, help: impl Into<Strin
     Diagnostic::new(code, message, Label::new(at, "here")).with_help(help)
 }
 
-/// A number as a message shows it: plain when it reads well, in exponent form when huge or tiny.
-fn shown(value: f64) -> String {
-    let magnitude = value.abs();
-    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e7).contains(&magnitude) {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
-    }
-}
-
 /// A number field checked where it is read: `accepts` says whether it is in range, `expected`
 /// what the range is (in the message).
 pub(crate) fn number(
@@ -165,17 +155,15 @@ pub(crate) fn number(
     expected: &str,
     example: &str,
 ) -> Result<f64, Diagnostic> {
-    let v = *value.get_ref();
-    if v.is_finite() && accepts(v) {
-        Ok(v)
-    } else {
-        Err(error(
-            Code::NumberOutOfRange,
-            span(value),
-            format!("`{field}` is {}, expected {expected}", shown(v)),
-            format!("e.g. `{field} = {example}`"),
-        ))
-    }
+    chauffeur_diagnostics::checked_number(
+        Code::NumberOutOfRange,
+        field,
+        *value.get_ref(),
+        span(value),
+        accepts,
+        expected,
+        example,
+    )
 }
 
 /// Refuses a field the action does not use.

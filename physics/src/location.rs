@@ -217,16 +217,8 @@ pub(crate) fn element_spans(array_text: &str) -> Vec<std::ops::Range<usize>> {
         .unwrap_or_default()
 }
 
-/// A number as a message shows it: plainly, or in exponent form when it is very large or very
-/// small (`1e300`, not three hundred digits).
-pub(crate) fn shown(value: f64) -> String {
-    let magnitude = value.abs();
-    if value.is_finite() && (magnitude >= 1e6 || (magnitude < 1e-4 && magnitude > 0.0)) {
-        format!("{value:e}")
-    } else {
-        format!("{value}")
-    }
-}
+/// A number as a message shows it (the one rule every reader uses).
+pub(crate) use chauffeur_diagnostics::shown_number as shown;
 
 /// What a number read from a file must be: a quantity between two bounds (both included),
 /// in a unit. Each file type keeps its ranges in one table, which its documentation quotes.

@@ -3,9 +3,11 @@
 //! or an event), with the partial order the asynchronous timing must keep.
 //!
 //! The partial order: a unit comes after every unit of an earlier tick that shares a limb or
-//! a control with it, and after (and before) every *barrier* — an event terminal, or a
-//! terminal a shared command dispatched (`WorkWithLever`: the hand leaves the wheel for the
-//! lever). In tick timing every unit comes after every unit of every earlier tick.
+//! a control with it, or works a control a model rule couples to its own (the drivetrain's
+//! accelerator, brake, clutch, lever and handbrake; the wheel and the stalk: [`coupled`]), and
+//! after (and before) every *barrier* — an event terminal, or a terminal a shared command
+//! dispatched (`WorkWithLever`: the hand leaves the wheel for the lever). In tick timing every
+//! unit comes after every unit of every earlier tick.
 
 use crate::action::{Control, Limb};
 use crate::binding::BindingSet;
