@@ -298,6 +298,16 @@ fn write_line(out: &mut dyn Write, record: &impl Serialize) -> std::io::Result<(
 /// time is a sum of periods, so `0.1` may be `0.09999999999999999`).
 const ARRIVAL_EPSILON_S: f64 = 1e-9;
 
+/// The plant a scenario runs on, at its start.
+fn make_plant(scenario: &Scenario) -> Result<Box<dyn Plant>, RunFailure> {
+    match scenario.plant {
+        PlantKind::Kinematic => Ok(Box::new(KinematicPlant::new(KinematicConfig {
+            geometry: scenario.geometry.clone(),
+            ..KinematicConfig::default()
+        }))),
+    }
+}
+
 /// Runs `scenario` on its plant, writing the JSON lines to `out` and progress lines (plain
 /// text) to `progress`.
 pub fn run(
@@ -306,16 +316,12 @@ pub fn run(
     out: &mut dyn Write,
     progress: &mut dyn FnMut(&str),
 ) -> Result<RunOutcome, RunFailure> {
-    let PlantKind::Kinematic = scenario.plant;
     let timing = options.timing.unwrap_or(scenario.timing);
     let policy_kind = options.policy.unwrap_or(scenario.policy);
     let wall_start = Instant::now();
     let system = &scenario.system;
     let bindings = &scenario.bindings;
-    let mut plant = KinematicPlant::new(KinematicConfig {
-        geometry: scenario.geometry.clone(),
-        ..KinematicConfig::default()
-    });
+    let mut plant = make_plant(scenario)?;
     let config = ExecConfig {
         timing,
         max_duration_s: scenario.stop_after_s,
@@ -326,7 +332,7 @@ pub fn run(
         bindings,
         Plan::starting_from(CockpitModel::default()),
         config,
-        &plant,
+        plant.as_ref(),
     )
     .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
     let policy: Box<dyn ChoicePolicy> = match policy_kind {
@@ -493,7 +499,7 @@ pub fn run(
         if now + ARRIVAL_EPSILON_S >= scenario.stop_after_s {
             break RunEnd::Timeout;
         }
-        match executor.step(&mut plant) {
+        match executor.step(plant.as_mut()) {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
             // Everything has arrived and finished: what is left is writing it.
@@ -574,7 +580,7 @@ pub fn run(
     let turns = &report.turns;
     let summary = Summary {
         scenario: scenario.path.display().to_string(),
-        plant: PlantKind::Kinematic.as_str(),
+        plant: scenario.plant.as_str(),
         policy: policy_kind.as_str(),
         timing: timing_name(timing),
         seed: scenario.seed,
