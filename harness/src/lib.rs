@@ -19,6 +19,7 @@
 
 pub mod diagnostic;
 pub mod geometry;
+pub mod physics_plant;
 pub mod run;
 pub mod scenario;
 

@@ -20,6 +20,7 @@
 //! Not here: the physics plant, the sensor-aware policy, traces, the model's violations (the
 //! grammar's business, `chauffeur generate` prints them).
 
+use crate::physics_plant::{PhysicsPlant, PhysicsPlantConfig};
 use crate::scenario::{timing_name, PlantKind, PolicyKind, Scenario};
 use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
 use chauffeur_grammar::system::{SystemGenerator, SystemIgnore, SystemReaction};
@@ -28,6 +29,8 @@ use chauffeur_interpreter::exec::{
 };
 use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant, Plant, PlantEvent};
 use chauffeur_interpreter::CockpitModel;
+use chauffeur_physics::robot::load_kinematics;
+use chauffeur_physics::world::WorldConfig;
 use serde::Serialize;
 use std::io::Write;
 use std::time::Instant;
@@ -305,6 +308,40 @@ fn make_plant(scenario: &Scenario) -> Result<Box<dyn Plant>, RunFailure> {
             geometry: scenario.geometry.clone(),
             ..KinematicConfig::default()
         }))),
+        PlantKind::Physics => {
+            let start = |message: String| RunFailure::Start(RunError(message));
+            let urdf = scenario.cockpit.robot_urdf.as_ref().ok_or_else(|| {
+                start(format!(
+                    "{} names no robot, and the physics plant needs one; consider adding `robot = \"../robot/reemc.urdf\"`",
+                    scenario.cockpit_path.display()
+                ))
+            })?;
+            // Relative to the cockpit file, as `load_cockpit` resolves it.
+            let urdf = match scenario.cockpit_path.parent() {
+                Some(folder) if urdf.is_relative() => folder.join(urdf),
+                _ => urdf.clone(),
+            };
+            let (robot, kinematics) = load_kinematics(&urdf).map_err(|e| start(e.to_string()))?;
+            let config = PhysicsPlantConfig {
+                world: WorldConfig {
+                    disturbance: scenario
+                        .disturbance
+                        .as_ref()
+                        .map(|named| named.disturbance.clone()),
+                    ..WorldConfig::default()
+                },
+                ..PhysicsPlantConfig::default()
+            };
+            let plant = PhysicsPlant::new(
+                &scenario.cockpit,
+                &robot,
+                &kinematics,
+                scenario.geometry.clone(),
+                &config,
+            )
+            .map_err(start)?;
+            Ok(Box::new(plant))
+        }
     }
 }
 

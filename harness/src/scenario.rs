@@ -78,6 +78,8 @@ impl PolicyKind {
 pub enum PlantKind {
     /// The interpreter's ideal kinematic plant (no dynamics).
     Kinematic,
+    /// REEM-C simulated in Rapier (the harness's physics plant).
+    Physics,
 }
 
 impl PlantKind {
@@ -85,6 +87,7 @@ impl PlantKind {
     pub fn as_str(self) -> &'static str {
         match self {
             PlantKind::Kinematic => "kinematic",
+            PlantKind::Physics => "physics",
         }
     }
 }
@@ -494,17 +497,8 @@ fn read_timing(value: &Spanned<String>) -> Result<Timing, Diagnostic> {
 fn read_plant(value: &Spanned<String>) -> Result<PlantKind, Diagnostic> {
     match value.get_ref().as_str() {
         "kinematic" => Ok(PlantKind::Kinematic),
-        "physics" => Err(error(
-            Code::ScenarioNotYet,
-            span(value),
-            "the physics plant is not built yet; use plant = \"kinematic\"",
-            Code::ScenarioNotYet.help(),
-        )),
-        _ => Err(unknown_word(
-            "plant",
-            value,
-            "\"kinematic\" (\"physics\" is not built yet)",
-        )),
+        "physics" => Ok(PlantKind::Physics),
+        _ => Err(unknown_word("plant", value, "\"kinematic\" or \"physics\"")),
     }
 }
 

@@ -8,9 +8,6 @@ use super::trajectory::{min_duration_s, Quintic};
 use crate::action::{Control, HandbrakeMove, Limb};
 use crate::plant::{ControlReference, LimbCommand, Plant};
 
-/// How near its goal angle the lever must be, rad.
-const ANGLE_TOLERANCE_RAD: f64 = 0.02;
-
 /// A running handbrake motion.
 #[derive(Clone, Debug)]
 pub struct HandbrakeWork {
@@ -64,7 +61,7 @@ impl HandbrakeWork {
                 measured_pressed: reading.button_pressed,
             });
         }
-        if (reading.angle_rad - goal).abs() > ANGLE_TOLERANCE_RAD || reading.on != on {
+        if (reading.angle_rad - goal).abs() > plant.tolerances().handbrake_rad || reading.on != on {
             return Some(Mismatch::Handbrake {
                 expected_on: on,
                 measured_on: reading.on,

@@ -13,9 +13,6 @@ use super::trajectory::{min_duration_s, Quintic};
 use crate::action::{Control, Grip, Limb, PedalMove};
 use crate::plant::{pedal_index, ControlReference, LimbCommand, Plant};
 
-/// How near the bound travel the pedal must be for the press to be done.
-const TRAVEL_TOLERANCE: f64 = 0.01;
-
 /// How many times one press may regain its pad.
 pub const MAX_REGAINS: usize = 3;
 
@@ -145,7 +142,9 @@ impl Press {
             return Status::Failed(fault);
         }
         let travel = plant.controls().travel(self.control);
-        if elapsed_s + 1e-9 >= self.planned_s && (travel - self.goal).abs() <= TRAVEL_TOLERANCE {
+        if elapsed_s + 1e-9 >= self.planned_s
+            && (travel - self.goal).abs() <= plant.tolerances().travel
+        {
             return Status::Done;
         }
         if elapsed_s > self.planned_s + TIMEOUT_MARGIN_S {

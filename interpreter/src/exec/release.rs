@@ -8,9 +8,6 @@ use super::trajectory::{min_duration_s, PointSample, PointTrajectory};
 use crate::action::{Control, Grip, Limb};
 use crate::plant::{LimbCommand, Plant, Vec3};
 
-/// How near its retreat point a limb must be to count as clear, m.
-const CLEAR_TOLERANCE_M: f64 = 0.002;
-
 /// A running release.
 #[derive(Clone, Debug)]
 pub struct Release {
@@ -61,7 +58,7 @@ impl Release {
     /// One period.
     pub fn step(&mut self, plant: &mut dyn Plant, elapsed_s: f64, dt_s: f64) -> Status {
         let distance_m = plant.limb(self.limb).position.distance(self.to);
-        if elapsed_s + 1e-9 >= self.planned_s() && distance_m <= CLEAR_TOLERANCE_M {
+        if elapsed_s + 1e-9 >= self.planned_s() && distance_m <= plant.tolerances().clear_m {
             return Status::Done;
         }
         if elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S {

@@ -22,9 +22,6 @@ use crate::action::{Control, Grip, Limb};
 use crate::plant::{Grasp, LimbCommand, Plant, Vec3};
 use std::f64::consts::TAU;
 
-/// How near its goal the wheel must be for the turn to be done, rad (0.5°).
-const GOAL_TOLERANCE_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
-
 /// How many regrabs one turn may make.
 pub const MAX_REGRABS: usize = 3;
 
@@ -319,7 +316,8 @@ impl Turn {
                 });
             }
         }
-        if elapsed_s + 1e-9 >= self.planned_s && (wheel - self.goal_rad).abs() <= GOAL_TOLERANCE_RAD
+        if elapsed_s + 1e-9 >= self.planned_s
+            && (wheel - self.goal_rad).abs() <= plant.tolerances().wheel_rad
         {
             return Status::Done;
         }

@@ -186,8 +186,42 @@ pub enum PlantEvent {
     },
 }
 
+/// How close an execution module must bring a limb or a control to its goal for the action to
+/// count as done: a plant's own precision. The kinematic plant is exact, so its tolerances are
+/// tight (the defaults); a simulated robot, whose motors sag and whose mechanisms have
+/// friction and detents, gives wider ones (issue 10's acceptance: a press ±0.03 of its travel,
+/// a turn ±1°).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// How near its retreat point a released limb must be to count as clear, m.
+    pub clear_m: f64,
+    /// How near its goal a pressed pedal must be, fraction of full travel.
+    pub travel: f64,
+    /// How near its goal a turned wheel must be, rad.
+    pub wheel_rad: f64,
+    /// How near its goal the handbrake's angle must be, rad.
+    pub handbrake_rad: f64,
+}
+
+impl Default for Tolerances {
+    /// The kinematic plant's: 2 mm, 0.01 of travel, 0.5°, 0.02 rad.
+    fn default() -> Tolerances {
+        Tolerances {
+            clear_m: 0.002,
+            travel: 0.01,
+            wheel_rad: 0.5f64.to_radians(),
+            handbrake_rad: 0.02,
+        }
+    }
+}
+
 /// The robot in its cockpit, as the execution modules drive it.
 pub trait Plant {
+    /// How close the execution modules must come to their goals on this plant.
+    fn tolerances(&self) -> Tolerances {
+        Tolerances::default()
+    }
+
     /// Simulated time, s.
     fn time_s(&self) -> f64;
 

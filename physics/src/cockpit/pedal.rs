@@ -137,6 +137,10 @@ impl Pedal {
             ColliderBuilder::cuboid(PAD_HALF_THICKNESS_M, 0.04, 0.05)
                 .density(0.0)
                 .friction(0.9)
+                // A rubber pad grips a shoe at its own friction, not the average with the
+                // robot's default 0.5 (which let a foot pushing a clutch to the floor slide
+                // down the pad: measured 2 cm, the pedal stopping at 0.96 of its travel).
+                .friction_combine_rule(CoefficientCombineRule::Max)
                 .position(Pose::from_translation(Vector::new(
                     PAD_HALF_THICKNESS_M,
                     0.0,

@@ -34,6 +34,9 @@ pub(super) struct Foot {
     /// On its pad and pressing (set once the foot hovers over the pad, cleared when it is sent
     /// to rest or to another pedal).
     pressing: bool,
+    /// Where the ball of the foot is sent instead of to its pedal ([`SeatedWorld::command_foot`]),
+    /// car frame, m: `None` while it works its pedal.
+    point: Option<NaVector<f64>>,
     /// The bodies of the leg, woken when its target moves (an idle leg falls asleep).
     links: Vec<RigidBodyHandle>,
 }
@@ -99,6 +102,8 @@ const FOOT_SPEED_MPS: f64 = 0.5;
 /// How far into the pad a foot holding a pedal is sent, m: the motors' stiffness turns it into
 /// the force that holds the pedal against its spring.
 const PRESS_DEPTH_M: f64 = 0.002;
+/// How much further into the pad a foot pressing a pedal to the floor is sent, m.
+const FLOOR_PUSH_M: f64 = 0.02;
 
 impl Foot {
     /// The foot on `side` solved to rest just off its pedal's pad (the right one the
@@ -152,6 +157,7 @@ impl Foot {
             angle: 0.0,
             bias: 0.0,
             pressing: false,
+            point: None,
             links,
         })
     }
@@ -169,6 +175,54 @@ impl SeatedWorld {
         }
         foot.pedal = kind as usize;
         foot.travel = travel.clamp(0.0, 1.0);
+        foot.point = None;
+    }
+
+    /// Sends the ball of the foot on `side` to a point (car frame, m), the sole flat as on its
+    /// pedal's pad at rest: how a foot moves between pedals and onto or off a pad along a
+    /// trajectory an execution module plans. A later [`SeatedWorld::command_pedal`] takes it
+    /// back to working its pedal (from where it is: a foot brought onto the pad presses from
+    /// there). A point that is not finite leaves the foot where it was sent last.
+    pub fn command_foot(&mut self, side: Side, point: NaVector<f64>) {
+        if !point.iter().all(|x| x.is_finite()) {
+            return;
+        }
+        let foot = &mut self.feet[side.index()];
+        foot.point = Some(point);
+        foot.pressing = false;
+        foot.travel = 0.0;
+    }
+
+    /// Which pedal the foot on `side` is at (the one it works or was last sent to).
+    pub fn foot_pedal(&self, side: Side) -> PedalKind {
+        PedalKind::ALL[self.feet[side.index()].pedal]
+    }
+
+    /// Sends the foot on `side` to `kind`'s pad without pressing it (it hovers over it): the
+    /// pedal it then works. Nothing for a pedal another foot works.
+    pub fn select_pedal(&mut self, side: Side, kind: PedalKind) {
+        if foot_for(kind) == side {
+            let foot = &mut self.feet[side.index()];
+            if foot.pedal != kind as usize {
+                foot.pressing = false;
+            }
+            foot.pedal = kind as usize;
+        }
+    }
+
+    /// The ball of the foot on `side` now, car frame, m: from the leg's measured joint angles
+    /// (the point that presses a pad, and the one [`SeatedWorld::command_foot`] places).
+    pub fn foot_point(&self, side: Side) -> NaVector<f64> {
+        let foot = &self.feet[side.index()];
+        let q: Vec<f64> = foot
+            .chain
+            .joint_names()
+            .iter()
+            .zip(&foot.q)
+            .map(|(name, &sent)| self.body.angle(&self.world, name).unwrap_or(sent))
+            .collect();
+        let sole = self.pelvis_iso * foot.chain.tip_pose(&self.kinematics, &self.posture, &q);
+        sole * rapier3d::na::Point3::from(foot_ball(side)) - rapier3d::na::Point3::origin()
     }
 
     /// Moves each foot's joint targets toward its commanded pose on its pedal, by sole IK
@@ -200,7 +254,15 @@ impl SeatedWorld {
                     foot.angle = now;
                 }
             }
-            let goal = if foot.pressing {
+            let goal = if let Some(point) = foot.point {
+                foot.angle = 0.0;
+                foot.bias = 0.0;
+                let flat = sole_target(pedal, foot.side, 0.0, 0.0).rotation;
+                Isometry3::from_parts(
+                    Translation3::from(point - flat * foot_ball(foot.side)),
+                    flat,
+                )
+            } else if foot.pressing {
                 let travel_rad = pedal.params().travel_rad;
                 let goal = foot.travel * travel_rad;
                 // What the pedal still lacks is integrated into how far past the goal the foot
@@ -218,7 +280,16 @@ impl SeatedWorld {
                     .min(foot.angle.max(now) + PRESS_STEP_RAD)
                     .min(now + PRESS_LEAD_RAD)
                     .max(0.0);
-                sole_target(pedal, foot.side, foot.angle, -PRESS_DEPTH_M)
+                // To the floor, the foot is sent into the pad at the end stop, as a driver
+                // pushes a clutch down: sent only to the stop, it gives under the spring and
+                // stops short (measured: 0.92 of the clutch's travel); turned past the stop,
+                // it slides down the pad's face (measured: 5 cm, the pedal back to 0.78).
+                let (angle, depth) = if goal >= travel_rad * 0.98 {
+                    (now.min(travel_rad), PRESS_DEPTH_M + FLOOR_PUSH_M)
+                } else {
+                    (foot.angle, PRESS_DEPTH_M)
+                };
+                sole_target(pedal, foot.side, angle, -depth)
             } else {
                 foot.angle = 0.0;
                 foot.bias = 0.0;

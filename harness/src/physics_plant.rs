@@ -1,0 +1,524 @@
+//! The physics plant: the interpreter's [`Plant`] on the Rapier [`SeatedWorld`] — REEM-C's
+//! arms and legs, driven by their motors, working the cockpit's mechanisms through grasps and
+//! contact, 1 kHz physics under 100 Hz control.
+//!
+//! Each [`Plant::advance`] of a control period: the limbs' commands turned into the world's
+//! (a hand's point or a control reference becomes a task-space target for the hand's IK, a
+//! foot's point or a pedal travel the foot's), the world's controllers run once
+//! ([`SeatedWorld::control_hands`], [`SeatedWorld::control_feet`]), the world stepped the
+//! period's physics steps, grasps that broke reported as slips, the grasps asked for taken
+//! where the limb has come within the capture tolerance, and the limbs' sensed states read
+//! back (velocity and acceleration by differences over the period).
+//!
+//! What the plant keeps itself: the interpreter's view of each grasp (which control, which
+//! point, the rim offset), since the world knows rim angles and handles, not grip names; and
+//! the run's figures (the largest squeeze between the hands).
+//!
+//! Not here: what to do (the execution modules), the world's physics (the physics crate), and
+//! the mapping of control positions to points, which is the interpreter's [`CockpitGeometry`]
+//! filled from the same cockpit file (the harness's `geometry_agrees` test holds the two
+//! together).
+
+use chauffeur_interpreter::action::{Control, Gear, Grip, Limb, StalkPosition};
+use chauffeur_interpreter::plant::{
+    pedal_index, CockpitGeometry, ControlReading, ControlReference, GrabSite, Grasp, GraspRefusal,
+    HandbrakeReading, LeverReading, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
+    Tolerances, Vec3,
+};
+use chauffeur_physics::cockpit::{CockpitConfig, Gear as PhysicsGear, PedalKind};
+use chauffeur_physics::robot::Kinematics;
+use chauffeur_physics::world::{HandTarget, SeatedWorld, Side, WorldConfig, GRAB_CAPTURE_M};
+use rapier3d::na::{Point3, Vector3 as NaVector};
+
+/// A hand's limits as the execution modules plan with them: below the world's free-hand speed
+/// (0.3 m/s, the speed its targets move at), so that a trajectory's target never runs ahead of
+/// where the world sends the hand. REEM-C's arm joints turn at up to ~1.5–2 rad/s (URDF
+/// velocity limits), about 1 m/s at the hand; the grasp-and-turn speeds a driver uses are far
+/// lower.
+pub const HAND_LIMITS: LimbLimits = LimbLimits {
+    max_speed_mps: 0.25,
+    max_accel_mps2: 1.5,
+};
+
+/// A foot's limits: below the world's foot speed (0.5 m/s).
+pub const FOOT_LIMITS: LimbLimits = LimbLimits {
+    max_speed_mps: 0.4,
+    max_accel_mps2: 2.0,
+};
+
+/// The physics plant's precision (see [`Tolerances`]): a release is clear within 1 cm (a free
+/// arm under its motors settles to a few mm of its target in about a second), a press within
+/// 0.03 of travel and a turn within 1° (issue 10's acceptance), the handbrake within 0.05 rad
+/// (a ratchet tooth).
+pub const PHYSICS_TOLERANCES: Tolerances = Tolerances {
+    clear_m: 0.01,
+    travel: 0.03,
+    wheel_rad: 1.0 * std::f64::consts::PI / 180.0,
+    handbrake_rad: 0.05,
+};
+
+/// What the physics plant is built from.
+#[derive(Clone, Debug)]
+pub struct PhysicsPlantConfig {
+    /// The world's options (grip, slip time, solver, the disturbance).
+    pub world: WorldConfig,
+    /// Where the seated robot's hands and feet start: the handbrake on (as the discrete model
+    /// starts, parked).
+    pub handbrake_on: bool,
+}
+
+impl Default for PhysicsPlantConfig {
+    fn default() -> PhysicsPlantConfig {
+        PhysicsPlantConfig {
+            world: WorldConfig::default(),
+            handbrake_on: true,
+        }
+    }
+}
+
+/// A limb's sensed state and what it was told.
+#[derive(Clone, Debug)]
+struct LimbRecord {
+    state: LimbState,
+    command: Option<LimbCommand>,
+    grasp: Grasp,
+    pending: Option<(Control, Grip)>,
+}
+
+/// The run's figures the physics plant measures.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhysicsFigures {
+    /// The largest squeeze between two hands on the rim over any step, N.
+    pub max_squeeze_n: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+}
+
+/// REEM-C in the cockpit, simulated (see the module doc).
+pub struct PhysicsPlant {
+    world: SeatedWorld,
+    geometry: CockpitGeometry,
+    limbs: [LimbRecord; 4],
+    /// Set once a step went unstable: the world is not stepped again.
+    broken: Option<String>,
+    figures: PhysicsFigures,
+}
+
+fn side_of(limb: Limb) -> Side {
+    match limb {
+        Limb::LeftHand | Limb::LeftFoot => Side::Left,
+        Limb::RightHand | Limb::RightFoot => Side::Right,
+    }
+}
+
+fn is_hand(limb: Limb) -> bool {
+    matches!(limb, Limb::LeftHand | Limb::RightHand)
+}
+
+fn pedal_kind(control: Control) -> Option<PedalKind> {
+    match control {
+        Control::Accelerator => Some(PedalKind::Accelerator),
+        Control::Brake => Some(PedalKind::Brake),
+        Control::Clutch => Some(PedalKind::Clutch),
+        _ => None,
+    }
+}
+
+fn from_na(v: NaVector<f64>) -> Vec3 {
+    Vec3::new(v.x, v.y, v.z)
+}
+
+fn to_na(v: Vec3) -> NaVector<f64> {
+    NaVector::new(v.x, v.y, v.z)
+}
+
+fn gear_of(gear: PhysicsGear) -> Gear {
+    match gear {
+        PhysicsGear::Neutral => Gear::Neutral,
+        PhysicsGear::First => Gear::First,
+        PhysicsGear::Second => Gear::Second,
+        PhysicsGear::Third => Gear::Third,
+        PhysicsGear::Fourth => Gear::Fourth,
+        PhysicsGear::Fifth => Gear::Fifth,
+        PhysicsGear::Reverse => Gear::Reverse,
+    }
+}
+
+impl PhysicsPlant {
+    /// Seats the robot in `cockpit` (see [`SeatedWorld::new`]); `geometry` is the same
+    /// cockpit's, in the interpreter's terms. Fails, in words, if the world cannot be set up.
+    pub fn new(
+        cockpit: &CockpitConfig,
+        robot: &urdf_rs::Robot,
+        kinematics: &Kinematics,
+        geometry: CockpitGeometry,
+        config: &PhysicsPlantConfig,
+    ) -> Result<PhysicsPlant, String> {
+        let mut world = SeatedWorld::new(cockpit, robot, kinematics, &config.world)
+            .map_err(|e| format!("the physics world cannot be set up: {e}"))?;
+        if config.handbrake_on {
+            let travel = cockpit.handbrake.travel_rad;
+            world.handbrake.place(&mut world.world, travel);
+        }
+        let mut plant = PhysicsPlant {
+            world,
+            geometry,
+            limbs: std::array::from_fn(|_| LimbRecord {
+                state: LimbState::default(),
+                command: None,
+                grasp: Grasp::Free,
+                pending: None,
+            }),
+            broken: None,
+            figures: PhysicsFigures::default(),
+        };
+        for limb in Limb::ALL {
+            plant.limbs[limb.index()].state.position = plant.sensed_position(limb);
+        }
+        Ok(plant)
+    }
+
+    /// The world, to read what the plant does not say (joint angles, forces).
+    pub fn world(&self) -> &SeatedWorld {
+        &self.world
+    }
+
+    /// The figures measured so far.
+    pub fn figures(&self) -> PhysicsFigures {
+        self.figures
+    }
+
+    fn sensed_position(&self, limb: Limb) -> Vec3 {
+        let side = side_of(limb);
+        if is_hand(limb) {
+            from_na(self.world.hand_pose(side).translation.vector)
+        } else {
+            from_na(self.world.foot_point(side))
+        }
+    }
+
+    /// Where a held control's reference puts the point its limb holds.
+    fn reference_point(&self, reference: ControlReference) -> Option<Vec3> {
+        let g = &self.geometry;
+        Some(match reference {
+            ControlReference::Lever {
+                select_rad,
+                shift_rad,
+            } => g.knob(select_rad, shift_rad),
+            ControlReference::Stalk(angle) => g.stalk_tip(angle),
+            ControlReference::Handbrake { angle_rad, .. } => g.handbrake_grip(angle_rad),
+            ControlReference::Travel(_) => return None,
+        })
+    }
+
+    /// Turns each limb's command into the world's.
+    fn send_commands(&mut self) {
+        for limb in Limb::ALL {
+            let record = &self.limbs[limb.index()];
+            let Some(command) = record.command else {
+                continue;
+            };
+            let side = side_of(limb);
+            let held = record.grasp.control();
+            if is_hand(limb) {
+                let point = match command {
+                    LimbCommand::Point { position, .. } => Some(position),
+                    LimbCommand::Control(reference) => {
+                        if let ControlReference::Handbrake { button, .. } = reference {
+                            if held == Some(Control::Handbrake) {
+                                self.world.handbrake.set_button(button);
+                            }
+                        }
+                        self.reference_point(reference)
+                    }
+                };
+                if let Some(p) = point {
+                    self.world
+                        .command_hand(side, HandTarget::Point(Point3::from(to_na(p))));
+                }
+            } else {
+                match (command, held.and_then(pedal_kind)) {
+                    (LimbCommand::Control(ControlReference::Travel(travel)), Some(kind)) => {
+                        self.world.command_pedal(kind, travel);
+                    }
+                    (LimbCommand::Point { position, .. }, _) => {
+                        self.world.command_foot(side, to_na(position));
+                    }
+                    // A reference for a control the foot does not hold: it stays.
+                    (LimbCommand::Control(_), _) => {}
+                }
+            }
+        }
+    }
+
+    /// Takes the grasps asked for whose limb has come within the capture tolerance.
+    fn capture(&mut self, events: &mut Vec<PlantEvent>) {
+        for limb in Limb::ALL {
+            let Some((control, grip)) = self.limbs[limb.index()].pending.clone() else {
+                continue;
+            };
+            let Some(site) = self.grab_site(control, &grip) else {
+                continue;
+            };
+            let here = self.sensed_position(limb);
+            if here.distance(site.position) > GRAB_CAPTURE_M {
+                continue;
+            }
+            let side = side_of(limb);
+            let rim_offset_rad = match (control, grip.rim_angle_deg) {
+                (Control::Wheel, Some(deg)) => {
+                    if self.world.grasp(side, deg.to_radians()).is_err() {
+                        continue;
+                    }
+                    Some(deg.to_radians() - self.world.wheel_angle_rad())
+                }
+                (Control::Wheel, None) => continue,
+                (Control::Accelerator | Control::Brake | Control::Clutch, _) => None,
+                (Control::GearLever | Control::Stalk | Control::Handbrake, _) => {
+                    // Hands on the mechanisms' handles come with the world's handle grasps.
+                    continue;
+                }
+            };
+            let record = &mut self.limbs[limb.index()];
+            record.pending = None;
+            record.grasp = Grasp::Holding {
+                control,
+                point: grip.point,
+                rim_offset_rad,
+            };
+            events.push(PlantEvent::Capture { limb, control });
+        }
+    }
+
+    fn hand_of(side: Side) -> Limb {
+        match side {
+            Side::Left => Limb::LeftHand,
+            Side::Right => Limb::RightHand,
+        }
+    }
+}
+
+impl Plant for PhysicsPlant {
+    fn tolerances(&self) -> Tolerances {
+        PHYSICS_TOLERANCES
+    }
+
+    fn time_s(&self) -> f64 {
+        self.world.t()
+    }
+
+    fn geometry(&self) -> &CockpitGeometry {
+        &self.geometry
+    }
+
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.limbs[limb.index()].state
+    }
+
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        if is_hand(limb) {
+            HAND_LIMITS
+        } else {
+            FOOT_LIMITS
+        }
+    }
+
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.limbs[limb.index()].grasp.clone()
+    }
+
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        let side = side_of(limb);
+        if is_hand(limb) {
+            self.world
+                .grasp_force(side)
+                .map_or(0.0, |f| f.length() as f64)
+        } else {
+            match self.limbs[limb.index()]
+                .grasp
+                .control()
+                .and_then(pedal_kind)
+            {
+                Some(kind) => self.world.pedal_contact_force(kind),
+                None => 0.0,
+            }
+        }
+    }
+
+    fn controls(&self) -> ControlReading {
+        let physics = &self.world.world;
+        let travel = [Control::Accelerator, Control::Brake, Control::Clutch].map(|control| {
+            pedal_kind(control).map_or(0.0, |kind| self.world.pedal(kind).travel(physics))
+        });
+        let (select_rad, shift_rad) = self.world.lever.angles(physics);
+        let stalk_angle_rad = self.world.stalk.angle_rad(physics);
+        let d = self.geometry.stalk_detent_rad;
+        let stalk = [
+            StalkPosition::Left,
+            StalkPosition::Off,
+            StalkPosition::Right,
+        ]
+        .into_iter()
+        .find(|&p| (stalk_angle_rad - self.geometry.stalk_angle(p)).abs() <= 0.25 * d);
+        let handbrake_rad = self.world.handbrake.angle_rad(physics);
+        ControlReading {
+            wheel_angle_rad: self.world.wheel_angle_rad(),
+            travel,
+            lever: LeverReading {
+                select_rad,
+                shift_rad,
+                gear: gear_of(self.world.lever.gear(physics)),
+            },
+            stalk_angle_rad,
+            stalk,
+            handbrake: HandbrakeReading {
+                angle_rad: handbrake_rad,
+                on: self.geometry.handbrake_on_at(handbrake_rad),
+                button_pressed: self.world.handbrake.button_pressed(),
+            },
+        }
+    }
+
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        let reading = self.controls();
+        let g = &self.geometry;
+        let down = Vec3::new(0.0, 0.0, -1.0);
+        Some(match control {
+            Control::Wheel => GrabSite {
+                position: g.rim_point(grip.rim_angle_deg?.to_radians()),
+                approach: -g.column_axis(),
+            },
+            Control::Accelerator | Control::Brake | Control::Clutch => {
+                let pedal = pedal_index(control)?;
+                let travel = reading.travel[pedal];
+                GrabSite {
+                    position: g.pad(pedal, travel),
+                    approach: g.pad_press_direction(pedal, travel),
+                }
+            }
+            Control::GearLever => GrabSite {
+                position: g.knob(reading.lever.select_rad, reading.lever.shift_rad),
+                approach: down,
+            },
+            Control::Stalk => GrabSite {
+                position: g.stalk_tip(reading.stalk_angle_rad),
+                approach: down,
+            },
+            Control::Handbrake => GrabSite {
+                position: g.handbrake_grip(reading.handbrake.angle_rad),
+                approach: down,
+            },
+        })
+    }
+
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.limbs[limb.index()].command = Some(command);
+    }
+
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        if let Some(held) = self.limbs[limb.index()].grasp.control() {
+            return Err(GraspRefusal::AlreadyHolding(held));
+        }
+        if self.grab_site(control, grip).is_none() {
+            return Err(GraspRefusal::NoSuchPoint);
+        }
+        if let Some(kind) = pedal_kind(control) {
+            if is_hand(limb) {
+                return Err(GraspRefusal::NoSuchPoint);
+            }
+            // The foot's sole is set flat for this pedal's pad as it comes in.
+            self.world.select_pedal(side_of(limb), kind);
+        }
+        self.limbs[limb.index()].pending = Some((control, grip.clone()));
+        Ok(())
+    }
+
+    fn release(&mut self, limb: Limb) {
+        let record = &mut self.limbs[limb.index()];
+        record.pending = None;
+        let held = std::mem::replace(&mut record.grasp, Grasp::Free);
+        if is_hand(limb) {
+            if held.control() == Some(Control::Handbrake) {
+                self.world.handbrake.set_button(false);
+            }
+            self.world.release(side_of(limb));
+        } else if let Some(kind) = held.control().and_then(pedal_kind) {
+            // Off the pad: the foot stays where it is until its next point.
+            let here = self.world.foot_point(side_of(limb));
+            let _ = kind;
+            self.world.command_foot(side_of(limb), here);
+        }
+    }
+
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = Vec::new();
+        if let Some(what) = &self.broken {
+            events.push(PlantEvent::Instability { what: what.clone() });
+            return events;
+        }
+        self.send_commands();
+        self.world.control_hands(dt_s);
+        self.world.control_feet(dt_s);
+        let n = (dt_s / self.world.dt()).round().max(1.0) as u64;
+        for _ in 0..n {
+            match self.world.step() {
+                Ok(slips) => {
+                    for slip in slips {
+                        let limb = PhysicsPlant::hand_of(slip.side);
+                        let record = &mut self.limbs[limb.index()];
+                        if let Some(control) = record.grasp.control() {
+                            let distance_m = match &record.grasp {
+                                Grasp::Holding {
+                                    rim_offset_rad: Some(offset),
+                                    ..
+                                } => {
+                                    let at = self
+                                        .geometry
+                                        .rim_point(offset + self.world.wheel_angle_rad());
+                                    from_na(self.world.hand_pose(slip.side).translation.vector)
+                                        .distance(at)
+                                }
+                                _ => 0.0,
+                            };
+                            record.grasp = Grasp::Free;
+                            events.push(PlantEvent::Slip {
+                                limb,
+                                control,
+                                distance_m,
+                            });
+                        }
+                    }
+                    if let Some(squeeze) = self.world.squeeze_force_n() {
+                        self.figures.max_squeeze_n = self.figures.max_squeeze_n.max(squeeze);
+                    }
+                    self.figures.steps += 1;
+                }
+                Err(error) => {
+                    let what = error.to_string();
+                    self.broken = Some(what.clone());
+                    events.push(PlantEvent::Instability { what });
+                    return events;
+                }
+            }
+        }
+        self.capture(&mut events);
+        let period = n as f64 * self.world.dt();
+        for limb in Limb::ALL {
+            let position = self.sensed_position(limb);
+            let state = &mut self.limbs[limb.index()].state;
+            let velocity = (position - state.position) * (1.0 / period);
+            let acceleration = (velocity - state.velocity) * (1.0 / period);
+            *state = LimbState {
+                position,
+                velocity,
+                acceleration,
+            };
+        }
+        events
+    }
+}
