@@ -40,6 +40,14 @@ pub const HAND_LIMITS: LimbLimits = LimbLimits {
     max_accel_mps2: 1.5,
 };
 
+/// A hand's limits while it turns the rim: 1 m/s and 12 m/s², within REEM-C's arm (its URDF
+/// gives the shoulder 2.7 rad/s, about 1.3 m/s at the hand); a 15° step of the 0.185 m rim
+/// then takes 0.14 s at the least (≈105°/s on average).
+pub const TURNING_LIMITS: LimbLimits = LimbLimits {
+    max_speed_mps: 1.0,
+    max_accel_mps2: 12.0,
+};
+
 /// A foot's limits: below the world's foot speed (0.5 m/s).
 pub const FOOT_LIMITS: LimbLimits = LimbLimits {
     max_speed_mps: 0.4,
@@ -323,6 +331,14 @@ impl Plant for PhysicsPlant {
         }
     }
 
+    fn turning_limits(&self, limb: Limb) -> LimbLimits {
+        if is_hand(limb) {
+            TURNING_LIMITS
+        } else {
+            FOOT_LIMITS
+        }
+    }
+
     fn grasp(&self, limb: Limb) -> Grasp {
         self.limbs[limb.index()].grasp.clone()
     }
@@ -510,13 +526,21 @@ impl Plant for PhysicsPlant {
         let period = n as f64 * self.world.dt();
         for limb in Limb::ALL {
             let position = self.sensed_position(limb);
+            let limit = self.limits(limb).max_speed_mps;
             let state = &mut self.limbs[limb.index()].state;
-            let velocity = (position - state.position) * (1.0 / period);
-            let acceleration = (velocity - state.velocity) * (1.0 / period);
+            // The velocity over the period, no faster than the limb's limit; no acceleration:
+            // a second difference of sensed positions is noise (a hand that slipped off the
+            // rim measured hundreds of m/s², and a grab planned from it swung the arm behind
+            // the seat). A motion planned from here starts at this velocity.
+            let mut velocity = (position - state.position) * (1.0 / period);
+            let speed = velocity.norm();
+            if speed > limit {
+                velocity = velocity * (limit / speed);
+            }
             *state = LimbState {
                 position,
                 velocity,
-                acceleration,
+                acceleration: Vec3::ZERO,
             };
         }
         events

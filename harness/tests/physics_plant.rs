@@ -134,33 +134,132 @@ fn a_brake_press_ends_at_the_bound_travel() {
     assert!((travel - 0.3333).abs() <= 0.03, "brake travel {travel}");
 }
 
-#[test]
-#[ignore]
-fn debug_clutch() {
-    use chauffeur_interpreter::exec::{Executor, Progress};
-    let bindings = bindings();
-    let task = PlannedTask::new(None, &terminals(&bindings, &["clutch.LFC", "clutch.CDN"]));
-    let plan = Plan::new(&bindings, CockpitModel::default(), &[task]);
-    let mut plant = plant(&PhysicsPlantConfig::default());
-    let mut ex = Executor::new(&bindings, plan, ExecConfig::default(), &plant).unwrap();
-    let mut i = 0;
-    loop {
-        let p = ex.step(&mut plant);
-        if i % 5 == 0 {
-            let f = plant.limb(Limb::LeftFoot).position;
-            eprintln!(
-                "{:.2} travel {:.3} foot {:.3} {:.3} {:.3} force {:.1}",
-                plant.time_s(),
-                plant.controls().travel[2],
-                f.x,
-                f.y,
-                f.z,
-                plant.contact_force_n(Limb::LeftFoot)
-            );
-        }
-        i += 1;
-        if !matches!(p, Progress::Busy) {
-            break;
+/// The bundled system with its two-hand left turn step made `arc_deg` over `duration_s`,
+/// copied to a folder of its own (the system names its grammars and bindings relatively).
+fn bindings_turning(arc_deg: f64, duration_s: f64) -> BindingSet {
+    let folder = std::env::temp_dir().join(format!(
+        "chauffeur-physics-plant-{}-{arc_deg}-{duration_s}",
+        std::process::id()
+    ));
+    for sub in ["systems", "grammars", "bindings"] {
+        std::fs::create_dir_all(folder.join(sub)).expect("a temporary folder");
+    }
+    let scenarios = root().join("scenarios");
+    std::fs::copy(
+        scenarios.join("systems/cockpit.toml"),
+        folder.join("systems/cockpit.toml"),
+    )
+    .expect("the system");
+    for entry in std::fs::read_dir(scenarios.join("grammars")).expect("the grammars") {
+        let path = entry.expect("a grammar").path();
+        if path.is_file() {
+            let name = path.file_name().expect("a file name");
+            std::fs::copy(&path, folder.join("grammars").join(name)).expect("a grammar");
         }
     }
+    let text = std::fs::read_to_string(scenarios.join("bindings/cockpit.toml")).expect("bindings");
+    let mut changed = text.clone();
+    for terminal in ["wheel.LWL", "wheel.RWL"] {
+        let from = format!(
+            "terminal = \"{terminal}\"\nlimb = \"{}\"\ncontrol = \"wheel\"\naction = \"turn\"\narc_deg = 15.0\nduration_s = 0.5",
+            if terminal == "wheel.LWL" { "left_hand" } else { "right_hand" }
+        );
+        let to = from.replace(
+            "arc_deg = 15.0\nduration_s = 0.5",
+            &format!("arc_deg = {arc_deg:?}\nduration_s = {duration_s:?}"),
+        );
+        assert!(
+            changed.contains(&from),
+            "the bundled binding of {terminal} changed"
+        );
+        changed = changed.replace(&from, &to);
+    }
+    let task = "command = \"TurnLeft\"\nwheel_by_deg = 15.0";
+    assert!(changed.contains(task), "the bundled TurnLeft task changed");
+    changed = changed.replace(
+        task,
+        &format!("command = \"TurnLeft\"\nwheel_by_deg = {arc_deg:?}"),
+    );
+    std::fs::write(folder.join("bindings/cockpit.toml"), changed).expect("bindings");
+    let loaded = load_system(&folder.join("systems/cockpit.toml"))
+        .unwrap_or_else(|errors| panic!("{errors:?}"));
+    let _ = std::fs::remove_dir_all(&folder);
+    loaded.bindings.expect("the cockpit names its bindings")
+}
+
+/// Runs one `TurnLeft` task of `names` with `bindings` on a fresh physics plant of `config`.
+fn run_with(
+    bindings: &BindingSet,
+    names: &[&str],
+    config: &PhysicsPlantConfig,
+) -> (PhysicsPlant, ExecReport) {
+    let task = PlannedTask::new(Some("TurnLeft"), &terminals(bindings, names));
+    let plan = Plan::new(bindings, CockpitModel::default(), &[task]);
+    assert!(plan.violations().is_empty(), "{:?}", plan.violations());
+    let mut plant = plant(config);
+    let exec = ExecConfig {
+        max_duration_s: 30.0,
+        ..ExecConfig::default()
+    };
+    let report = execute(&plan, bindings, &mut plant, &exec).expect("a valid configuration");
+    (plant, report)
+}
+
+/// Two hands turning 45° in 0.5 s (90°/s on average, 169°/s at the peak of the minimum-jerk
+/// reference) and 90° in 0.5 s (180°/s on average). Issue 10's targets are RMS ≤ 1°, squeeze
+/// ≤ 20 N, no slip at ≥ 90°/s: met at 90°/s except the squeeze (measured 35.7 N), missed at
+/// 180°/s (measured RMS 2.04°, squeeze 47.8 N). The bounds here hold what was measured, with
+/// a margin, so that a regression fails.
+#[test]
+fn two_hands_turn_at_90_and_180_degrees_a_second() {
+    // (arc, duration, RMS bound °, squeeze bound N)
+    for (arc_deg, duration_s, rms_bound, squeeze_bound) in
+        [(45.0, 0.5, 1.0, 40.0), (90.0, 0.5, 2.5, 55.0)]
+    {
+        let bindings = bindings_turning(arc_deg, duration_s);
+        // Still holding at the end: let go at 90°, the wheel's centring spring turns it back
+        // past its friction (the model's wheel stays where it is left).
+        let (plant, report) = run_with(
+            &bindings,
+            &TWO_HAND_TURN[..4],
+            &PhysicsPlantConfig::default(),
+        );
+        assert!(report.faults.is_empty(), "{arc_deg}°: {:?}", report.faults);
+        let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+        let turns = &report.turns;
+        let squeeze = plant.figures().max_squeeze_n;
+        eprintln!(
+            "{arc_deg}° in {duration_s} s: wheel {wheel_deg:.3}°, RMS {:.3}°, max {:.3}°, squeeze {squeeze:.2} N, grip {:.2} N, regrabs {}",
+            turns.rms_tracking_error_deg, turns.max_tracking_error_deg, turns.max_grip_force_n, report.n_regrabs
+        );
+        assert!(
+            (wheel_deg - arc_deg).abs() <= 1.0,
+            "{arc_deg}°: wheel at {wheel_deg}°"
+        );
+        assert!(
+            turns.rms_tracking_error_deg <= rms_bound,
+            "{arc_deg}°: {turns:?}"
+        );
+        assert!(squeeze <= squeeze_bound, "{arc_deg}°: squeeze {squeeze} N");
+        assert_eq!(report.n_regrabs, 0, "{arc_deg}°: a slip");
+    }
+}
+
+/// With a grip weaker than what a hand carries while turning at 90°/s (60 N against the
+/// ~100 N measured) but enough to hold the wheel still, a hand slips, regrabs the rim and the
+/// turn is completed.
+#[test]
+fn a_weak_grip_slips_regrabs_and_completes_the_turn() {
+    let bindings = bindings_turning(45.0, 0.5);
+    let mut config = PhysicsPlantConfig::default();
+    config.world.grip_strength_n = 60.0;
+    let (plant, report) = run_with(&bindings, &TWO_HAND_TURN[..4], &config);
+    eprintln!(
+        "weak grip: {:?}, regrabs {}",
+        report.faults, report.n_regrabs
+    );
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert!(report.n_regrabs >= 1, "no slip at a 60 N grip");
+    let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
+    assert!((wheel_deg - 45.0).abs() <= 1.0, "wheel at {wheel_deg}°");
 }

@@ -164,6 +164,11 @@ pub struct TurnFigures {
     pub max_arc_progress_difference_deg: f64,
     /// The largest difference between any turn's reference and the sensed wheel, degrees.
     pub max_tracking_error_deg: f64,
+    /// The root mean square of that difference over every control period of every turn,
+    /// degrees.
+    pub rms_tracking_error_deg: f64,
+    /// The control periods it is taken over.
+    pub tracking_samples: usize,
     /// The largest slip of a hand along the rim in any turn, degrees.
     pub max_rim_slip_deg: f64,
     /// The largest force a grip carried in any turn, N.
@@ -183,6 +188,13 @@ impl TurnFigures {
         self.max_tracking_error_deg = self
             .max_tracking_error_deg
             .max(turn.max_tracking_error_deg());
+        let (squares, samples) = turn.tracking_squares_deg2();
+        let total = self.tracking_samples + samples;
+        if total > 0 {
+            let sum = self.rms_tracking_error_deg.powi(2) * self.tracking_samples as f64 + squares;
+            self.rms_tracking_error_deg = (sum / total as f64).sqrt();
+        }
+        self.tracking_samples = total;
         self.max_rim_slip_deg = self.max_rim_slip_deg.max(turn.max_rim_slip_deg());
         self.max_grip_force_n = self.max_grip_force_n.max(turn.max_grip_force_n());
     }

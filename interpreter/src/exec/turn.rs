@@ -61,6 +61,9 @@ pub struct Turn {
     planned_s: f64,
     max_progress_difference_rad: f64,
     max_tracking_error_rad: f64,
+    /// The sum of the squared tracking errors over the periods sampled, rad², and how many.
+    tracking_sum_sq_rad2: f64,
+    tracking_samples: usize,
     max_rim_slip_rad: f64,
     max_grip_force_n: f64,
 }
@@ -77,7 +80,7 @@ fn reference(plant: &dyn Plant, hands: &[Hand], goal_rad: f64, nominal_s: f64) -
     let arc_m = (goal_rad - from).abs() * plant.geometry().rim_radius_m;
     let duration_s = hands
         .iter()
-        .map(|h| min_duration_s(arc_m, plant.limits(h.limb)))
+        .map(|h| min_duration_s(arc_m, plant.turning_limits(h.limb)))
         .fold(nominal_s, f64::max);
     Quintic::rest_to_rest(from, goal_rad, duration_s)
 }
@@ -132,6 +135,8 @@ impl Turn {
             n_regrabs: 0,
             max_progress_difference_rad: 0.0,
             max_tracking_error_rad: 0.0,
+            tracking_sum_sq_rad2: 0.0,
+            tracking_samples: 0,
             max_rim_slip_rad: 0.0,
             max_grip_force_n: 0.0,
         })
@@ -157,6 +162,15 @@ impl Turn {
     /// degrees.
     pub fn max_tracking_error_deg(&self) -> f64 {
         self.max_tracking_error_rad.to_degrees()
+    }
+
+    /// The tracking errors sampled (one a control period while turning): their sum of squares,
+    /// degrees², and how many.
+    pub fn tracking_squares_deg2(&self) -> (f64, usize) {
+        (
+            self.tracking_sum_sq_rad2 * (180.0 / std::f64::consts::PI).powi(2),
+            self.tracking_samples,
+        )
     }
 
     /// The largest distance along the rim between a hand and its grip point (where the grip
@@ -249,6 +263,8 @@ impl Turn {
         }
         let error = (self.reference.at(t).p - wheel).abs();
         self.max_tracking_error_rad = self.max_tracking_error_rad.max(error);
+        self.tracking_sum_sq_rad2 += error * error;
+        self.tracking_samples += 1;
         wheel
     }
 

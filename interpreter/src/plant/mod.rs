@@ -234,6 +234,13 @@ pub trait Plant {
     /// A limb's speed and acceleration limits.
     fn limits(&self, limb: Limb) -> LimbLimits;
 
+    /// A hand's limits while it turns the rim it holds: the wheel carries and steadies it, so a
+    /// plant may allow more than for a free hand (whose targets it moves no faster than it can
+    /// settle them). The free limits unless the plant says otherwise.
+    fn turning_limits(&self, limb: Limb) -> LimbLimits {
+        self.limits(limb)
+    }
+
     /// What a limb holds.
     fn grasp(&self, limb: Limb) -> Grasp;
 
