@@ -1,0 +1,83 @@
+//! The bundled scenarios on the physics plant (issue 10): each finishes with no fault, calm
+//! and on a class-C road, for seeds 1–5, in both timings — REEM-C simulated in Rapier working
+//! every control the four scenarios use.
+//!
+//! Eighty runs of a minute of simulated time each: in an optimised build a few minutes, so
+//! the test is `#[ignore]`d in the debug test run and run by the README's test command with
+//! `--release -- --ignored` (see `.ci/run`). One short calm run stays in the debug suite.
+
+use chauffeur_harness::scenario::NamedDisturbance;
+use chauffeur_harness::{load_scenario, run, PlantKind, RunOptions, Scenario};
+use chauffeur_interpreter::Timing;
+use chauffeur_physics::disturbance::load_disturbance;
+use std::path::{Path, PathBuf};
+
+const BUNDLED: &[&str] = &["start_off", "lane_change", "parking", "emergency_stop"];
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+/// A bundled scenario on the physics plant, with `seed` and, if `road`, the class-C road.
+fn scenario(name: &str, seed: u64, road: bool) -> Scenario {
+    let path = scenarios().join("runs").join(format!("{name}.toml"));
+    let mut scenario = load_scenario(&path)
+        .unwrap_or_else(|errors| panic!("{name}: {} errors", errors.len()));
+    scenario.plant = PlantKind::Physics;
+    if road {
+        let path = scenarios().join("disturbances/road_class_c.toml");
+        let disturbance = load_disturbance(&path, seed, 0.001).expect("the bundled road");
+        scenario.disturbance = Some(NamedDisturbance { path, disturbance });
+    }
+    scenario
+        .with_seed(seed)
+        .unwrap_or_else(|errors| panic!("{name}: {} errors", errors.len()))
+}
+
+/// Runs a scenario in `timing`; its output and whether it succeeded.
+fn outcome(scenario: &Scenario, timing: Timing) -> (String, chauffeur_harness::Summary) {
+    let mut out = Vec::new();
+    let options = RunOptions {
+        timing: Some(timing),
+        wall_time: false,
+        ..RunOptions::default()
+    };
+    let outcome = run(scenario, &options, &mut out, &mut |_| {}).expect("the run starts");
+    (String::from_utf8(out).expect("UTF-8"), outcome.summary)
+}
+
+fn check(name: &str, seed: u64, road: bool, timing: Timing) -> chauffeur_harness::Summary {
+    let scenario = scenario(name, seed, road);
+    let (out, summary) = outcome(&scenario, timing);
+    let last_lines: Vec<&str> = out.lines().rev().take(3).collect();
+    assert!(
+        summary.success && summary.faults == 0,
+        "{name} seed {seed} road {road} {timing:?}:\n{}",
+        last_lines.join("\n")
+    );
+    assert_eq!(summary.completed, summary.commands, "{name} {seed} {road}");
+    summary
+}
+
+#[test]
+fn start_off_runs_on_the_physics_plant_with_no_fault() {
+    check("start_off", 1, false, Timing::Async);
+}
+
+#[test]
+#[ignore = "eighty physics runs: run with --release -- --ignored"]
+fn every_bundled_scenario_runs_on_the_physics_plant_calm_and_on_a_class_c_road() {
+    for name in BUNDLED {
+        for seed in 1..=5 {
+            for road in [false, true] {
+                for timing in [Timing::Async, Timing::Ticks] {
+                    let summary = check(name, seed, road, timing);
+                    eprintln!(
+                        "{name} seed {seed} road {road} {timing:?}: {} s, regrabs {}",
+                        summary.sim_s, summary.regrabs
+                    );
+                }
+            }
+        }
+    }
+}
