@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod physics_plant;
 pub mod run;
 pub mod scenario;
+pub mod streams;
 
 pub use run::{run, RunOptions, RunOutcome, Summary};
 pub use scenario::{

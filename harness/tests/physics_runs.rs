@@ -6,7 +6,9 @@
 //! the test is `#[ignore]`d in the debug test run and run by the README's test command with
 //! `--release -- --ignored` (see `.ci/run`). One short calm run stays in the debug suite.
 
-use chauffeur_harness::scenario::NamedDisturbance;
+use chauffeur_harness::scenario::{NamedDisturbance, ScenarioCommand};
+use chauffeur_harness::streams::valid_stream;
+use proptest::prelude::*;
 use chauffeur_harness::{load_scenario, run, PlantKind, RunOptions, Scenario};
 use chauffeur_interpreter::Timing;
 use chauffeur_physics::disturbance::load_disturbance;
@@ -79,5 +81,33 @@ fn every_bundled_scenario_runs_on_the_physics_plant_calm_and_on_a_class_c_road()
                 }
             }
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 3,
+        ..ProptestConfig::default()
+    })]
+
+    /// Short random valid streams (drawn at each state from the commands valid there) run on
+    /// the physics plant with no fault; a failing seed is kept in
+    /// `physics_runs.proptest-regressions` and tried first next time.
+    #[test]
+    fn short_random_valid_streams_run_on_the_physics_plant_with_no_fault(
+        seed in 0u64..1_000_000,
+        len in 1usize..=3,
+    ) {
+        let mut scenario = scenario("start_off", 1, false);
+        let stream = valid_stream(&scenario.system, &scenario.bindings, seed, len)
+            .expect("a generator");
+        scenario.commands = stream
+            .iter()
+            .map(|name| ScenarioCommand { name: name.clone(), at_s: None })
+            .collect();
+        let (out, summary) = outcome(&scenario, Timing::Async);
+        let last: Vec<&str> = out.lines().rev().take(2).collect();
+        prop_assert!(summary.success, "{stream:?}:\n{}", last.join("\n"));
+        prop_assert_eq!(summary.faults, 0);
     }
 }
