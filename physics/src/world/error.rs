@@ -1,10 +1,11 @@
 //! What can go wrong in a seated world: [`WorldError`] (the world cannot be set up, a step
 //! went unstable, a run was given holds it cannot do), opaque, with a [`WorldErrorKind`] and
-//! accessors for each kind's details; and [`GraspError`], a hand that cannot take the rim.
+//! accessors for each kind's details; and [`GraspError`], a hand that cannot take the rim or
+//! a handle.
 //!
 //! Only the errors; what raises them is [`crate::world`] and [`crate::runs`].
 
-use super::{Limb, Side};
+use super::{Handle, Held, Limb, Side};
 use crate::cockpit::PedalKind;
 use crate::robot::{ChainError, RobotError, Unreachable};
 use rapier3d::na::Vector3 as NaVector;
@@ -295,18 +296,25 @@ impl From<GraspError> for WorldError {
 /// (beyond it, they would close beside the rim). The grasp joint is made closed, holding the
 /// rim point where the palm is, so a capture pulls nothing shut (measured: 0.6 N peak for a
 /// grasp 9 mm off, in the `hands` test); a free hand sent to a rim point gets within 3 mm of it
-/// in 3 s (the same test).
+/// in 3 s (the same test). A handle's grasp (the knob, the stalk's tip, the handbrake's grip)
+/// takes the same tolerance.
 pub const GRAB_CAPTURE_M: f64 = 0.01;
 
-/// Why a hand could not grasp the rim (see [`SeatedWorld::grasp`](super::SeatedWorld::grasp)):
-/// opaque, with a [`GraspErrorKind`] and accessors; `Display` says it in a sentence naming the
-/// hand, the point and the distance.
+/// Why a hand could not grasp the rim or a handle (see
+/// [`SeatedWorld::grasp`](super::SeatedWorld::grasp),
+/// [`SeatedWorld::grasp_handle`](super::SeatedWorld::grasp_handle)): opaque, with a
+/// [`GraspErrorKind`] and accessors; `Display` says it in a sentence naming the hand, what it
+/// was to grasp, the point and the distance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GraspError {
     side: Side,
     kind: GraspErrorKind,
-    rim_angle_rad: f64,
-    /// The rim point asked for, car frame, m (not finite for a rim angle that is not).
+    /// What the hand was to grasp (a rim angle that is not finite for
+    /// [`GraspErrorKind::AngleNotFinite`]).
+    asked: Held,
+    /// What the hand holds already ([`GraspErrorKind::AlreadyHolding`]).
+    holding: Option<Held>,
+    /// The point asked for, car frame, m (not finite for a rim angle that is not).
     point_m: [f64; 3],
     /// How far the hand's grasping point is from it, m.
     gap_m: f64,
@@ -316,10 +324,13 @@ pub struct GraspError {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum GraspErrorKind {
-    /// The hand's grasping point is farther from the rim point than [`GRAB_CAPTURE_M`].
+    /// The hand's grasping point is farther from the point than [`GRAB_CAPTURE_M`].
     TooFar,
-    /// The hand already holds the rim (release it first).
+    /// The hand already holds something (release it first; [`GraspError::holding`] says
+    /// what).
     AlreadyHolding,
+    /// The other hand holds the handle.
+    HeldByOther,
     /// The rim angle is not a finite number.
     AngleNotFinite,
 }
@@ -328,17 +339,24 @@ impl GraspError {
     pub(super) fn new(
         side: Side,
         kind: GraspErrorKind,
-        rim_angle_rad: f64,
+        asked: Held,
         point: NaVector<f64>,
         gap_m: f64,
     ) -> GraspError {
         GraspError {
             side,
             kind,
-            rim_angle_rad,
+            asked,
+            holding: None,
             point_m: [point.x, point.y, point.z],
             gap_m,
         }
+    }
+
+    /// The same error, saying what the hand holds already.
+    pub(super) fn with_holding(mut self, holding: Held) -> GraspError {
+        self.holding = Some(holding);
+        self
     }
 
     /// What kind of error this is.
@@ -351,19 +369,41 @@ impl GraspError {
         self.side
     }
 
-    /// The rim angle asked for, rad from the top, positive left, as the driver sees it.
-    pub fn rim_angle_rad(&self) -> f64 {
-        self.rim_angle_rad
+    /// What the hand was to grasp: the rim at an angle (as the driver sees it) or a handle.
+    pub fn asked(&self) -> Held {
+        self.asked
     }
 
-    /// [`TooFar`](GraspErrorKind::TooFar), [`AlreadyHolding`](GraspErrorKind::AlreadyHolding):
-    /// the rim point asked for, car frame, m.
+    /// The rim angle asked for, rad from the top, positive left, as the driver sees it; `None`
+    /// for a handle.
+    pub fn rim_angle_rad(&self) -> Option<f64> {
+        match self.asked {
+            Held::Rim { rim_angle_rad } => Some(rim_angle_rad),
+            Held::Handle(_) => None,
+        }
+    }
+
+    /// The handle asked for; `None` for the rim.
+    pub fn handle(&self) -> Option<Handle> {
+        match self.asked {
+            Held::Handle(handle) => Some(handle),
+            Held::Rim { .. } => None,
+        }
+    }
+
+    /// [`AlreadyHolding`](GraspErrorKind::AlreadyHolding): what the hand holds.
+    pub fn holding(&self) -> Option<Held> {
+        self.holding
+    }
+
+    /// Every kind but [`AngleNotFinite`](GraspErrorKind::AngleNotFinite): the point asked for
+    /// (the rim point, the handle's point now), car frame, m.
     pub fn point_m(&self) -> Option<[f64; 3]> {
         (self.kind != GraspErrorKind::AngleNotFinite).then_some(self.point_m)
     }
 
-    /// [`TooFar`](GraspErrorKind::TooFar), [`AlreadyHolding`](GraspErrorKind::AlreadyHolding):
-    /// how far the hand's grasping point is from that point, m.
+    /// Every kind but [`AngleNotFinite`](GraspErrorKind::AngleNotFinite): how far the hand's
+    /// grasping point is from that point, m.
     pub fn gap_m(&self) -> Option<f64> {
         (self.kind != GraspErrorKind::AngleNotFinite).then_some(self.gap_m)
     }
@@ -373,23 +413,50 @@ impl std::fmt::Display for GraspError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let hand = Limb::hand(self.side);
         let [x, y, z] = self.point_m;
-        let angle_deg = self.rim_angle_rad.to_degrees();
+        let asked = self.asked;
+        // The rim's grab point is named as such: the rim has one at every angle.
+        let target = match asked {
+            Held::Rim { .. } => format!("its grab point on {asked}"),
+            Held::Handle(_) => format!("{asked}"),
+        };
         match self.kind {
             GraspErrorKind::TooFar => write!(
                 f,
-                "the {hand} is {:.4} m from its grab point on the rim at {angle_deg:.1}° \
-                 ({x:.3}, {y:.3}, {z:.3}) m, beyond the capture tolerance of {GRAB_CAPTURE_M} m",
+                "the {hand} is {:.4} m from {target} ({x:.3}, {y:.3}, {z:.3}) m, beyond the \
+                 capture tolerance of {GRAB_CAPTURE_M} m",
                 self.gap_m
             ),
-            GraspErrorKind::AlreadyHolding => write!(
+            GraspErrorKind::AlreadyHolding => {
+                // "It" when it holds what it was asked to take (the rim at any angle).
+                let same = match (self.holding, asked) {
+                    (Some(Held::Rim { .. }), Held::Rim { .. }) => true,
+                    (holding, asked) => holding == Some(asked),
+                };
+                let holding = match self.holding {
+                    Some(holding) if !same => match holding {
+                        Held::Rim { .. } => "the rim".to_string(),
+                        Held::Handle(_) => holding.to_string(),
+                    },
+                    _ => "it".to_string(),
+                };
+                write!(
+                    f,
+                    "the {hand} cannot grasp {asked} ({x:.3}, {y:.3}, {z:.3}) m: it already \
+                     holds {holding}; release it first"
+                )
+            }
+            GraspErrorKind::HeldByOther => write!(
                 f,
-                "the {hand} cannot grasp the rim at {angle_deg:.1}° ({x:.3}, {y:.3}, {z:.3}) m: \
-                 it already holds it; release it first"
+                "the {hand} cannot grasp {asked} ({x:.3}, {y:.3}, {z:.3}) m: the {} holds it",
+                Limb::hand(match self.side {
+                    Side::Left => Side::Right,
+                    Side::Right => Side::Left,
+                })
             ),
             GraspErrorKind::AngleNotFinite => write!(
                 f,
                 "the {hand} cannot grasp the rim at a rim angle of {} rad: expected a finite angle",
-                self.rim_angle_rad
+                self.rim_angle_rad().unwrap_or(f64::NAN)
             ),
         }
     }

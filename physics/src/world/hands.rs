@@ -9,7 +9,9 @@
 //! read back (`reading.rs`).
 
 use super::error::{GraspError, GraspErrorKind, GRAB_CAPTURE_M};
-use super::{rim_point, step_toward, to_na, Detail, Limb, SeatedWorld, Side, Slip, WorldError};
+use super::{
+    rim_point, step_toward, to_na, Detail, Handle, Held, Limb, SeatedWorld, Side, Slip, WorldError,
+};
 use crate::cockpit::CockpitConfig;
 use crate::robot::{
     solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
@@ -67,13 +69,46 @@ pub enum HandTarget {
     Pose(Isometry3<f64>),
 }
 
-/// A hand's hold on the rim.
+/// What a grasp holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum GraspedOn {
+    /// A rim point, rad on the rim at zero wheel angle (from the top, positive left).
+    Rim { on_wheel_rad: f64 },
+    /// A mechanism's handle.
+    Handle(Handle),
+}
+
+/// How a hand reaches a point (see [`SeatedWorld::reach`]): the best arm pose the IK finds
+/// within the joint limits, how far from the point it leaves the grasping point, and how close
+/// it comes to a limit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reach {
+    /// How far the grasping point stays from the point, m.
+    pub residual_m: f64,
+    /// The smallest distance of an arm joint from either of its limits, rad.
+    pub margin_rad: f64,
+    /// The joint with that margin.
+    pub tightest_joint: String,
+    /// The arm's joints, shoulder first, rad.
+    pub q: Vec<f64>,
+}
+
+/// A hand's hold on the rim or a handle.
 pub(super) struct Grasp {
     joint: ImpulseJointHandle,
-    /// The rim point held, rad on the rim at zero wheel angle (from the top, positive left).
-    on_wheel_rad: f64,
+    on: GraspedOn,
     /// The first step of the present run of steps with the force above the grip.
     over_since: Option<u64>,
+}
+
+impl Grasp {
+    pub(super) fn new(joint: ImpulseJointHandle, on: GraspedOn) -> Grasp {
+        Grasp {
+            joint,
+            on,
+            over_since: None,
+        }
+    }
 }
 
 /// A hand: its arm chain, its joint targets, its task-space target and its grasp.
@@ -171,9 +206,25 @@ impl Hand {
         self.palm
     }
 
-    /// The rim point held, rad at zero wheel angle; `None` when free.
+    /// The rim point held, rad at zero wheel angle; `None` when free or holding a handle.
     pub(super) fn held_on_wheel_rad(&self) -> Option<f64> {
-        self.grasp.as_ref().map(|g| g.on_wheel_rad)
+        match self.grasped_on()? {
+            GraspedOn::Rim { on_wheel_rad } => Some(on_wheel_rad),
+            GraspedOn::Handle(_) => None,
+        }
+    }
+
+    /// What the hand holds; `None` when free.
+    pub(super) fn grasped_on(&self) -> Option<GraspedOn> {
+        self.grasp.as_ref().map(|g| g.on)
+    }
+
+    /// Takes hold: the grasp made, the free hand's way to its target forgotten (a holding hand
+    /// is carried by what it holds).
+    pub(super) fn set_grasp(&mut self, grasp: Grasp) {
+        self.grasp = Some(grasp);
+        self.via = None;
+        self.force = None;
     }
 
     pub(super) fn force(&self) -> Option<Vector> {
@@ -202,9 +253,10 @@ impl SeatedWorld {
     ///
     /// Refused, naming the hand, the point and the distance, if the grasping point is farther
     /// from the rim point than the capture tolerance ([`GRAB_CAPTURE_M`]); refused if the hand
-    /// already holds the rim or the angle is not finite.
+    /// already holds something (the rim or a handle) or the angle is not finite.
     pub fn grasp(&mut self, side: Side, rim_angle_rad: f64) -> Result<(), GraspError> {
-        let refuse = |kind, point, gap| GraspError::new(side, kind, rim_angle_rad, point, gap);
+        let asked = Held::Rim { rim_angle_rad };
+        let refuse = |kind, point, gap| GraspError::new(side, kind, asked, point, gap);
         if !rim_angle_rad.is_finite() {
             return Err(refuse(
                 GraspErrorKind::AngleNotFinite,
@@ -214,8 +266,8 @@ impl SeatedWorld {
         }
         let rim = self.rim_point(rim_angle_rad);
         let gap_m = (self.grasping_point(side) - rim).norm();
-        if self.hand(side).grasp.is_some() {
-            return Err(refuse(GraspErrorKind::AlreadyHolding, rim, gap_m));
+        if let Some(holding) = self.held(side) {
+            return Err(refuse(GraspErrorKind::AlreadyHolding, rim, gap_m).with_holding(holding));
         }
         if gap_m > GRAB_CAPTURE_M {
             return Err(refuse(GraspErrorKind::TooFar, rim, gap_m));
@@ -224,9 +276,26 @@ impl SeatedWorld {
         let wheel_local = self.world.bodies[self.wheel.body()]
             .position()
             .inverse_transform_point(rim_f32);
+        let joint = self.ball_joint_to(side, self.wheel.body(), wheel_local, rim, gap_m);
+        let on_wheel_rad = rim_angle_rad - self.wheel.angle_rad();
+        self.hands[side.index()].set_grasp(Grasp::new(joint, GraspedOn::Rim { on_wheel_rad }));
+        Ok(())
+    }
+
+    /// A grasp's ball joint from `body` (anchored at `body_local`, which is at `point` now, car
+    /// frame) to the palm of the hand on `side`, whose grasping point is `gap_m` from it.
+    pub(super) fn ball_joint_to(
+        &mut self,
+        side: Side,
+        body: RigidBodyHandle,
+        body_local: Vector,
+        point: NaVector<f64>,
+        gap_m: f64,
+    ) -> ImpulseJointHandle {
+        let point_f32 = Vector::new(point.x as Real, point.y as Real, point.z as Real);
         let palm = self.hand(side).palm;
-        // On the palm, the point at the rim point now, so that the joint starts closed: made at
-        // the grasping frame across a gap, Rapier's joint solver (at its default 1 MHz
+        // On the palm, the point at the held point now, so that the joint starts closed: made
+        // at the grasping frame across a gap, Rapier's joint solver (at its default 1 MHz
         // stiffness) pulls the gap shut within one substep (measured: 8.7 kN through the grasp
         // for a 9 mm gap). A gap within GRASP_SNAP_M, what placing a hand by IK leaves, is
         // taken up at the grasping frame itself, which keeps the grip centred on the palm.
@@ -235,35 +304,68 @@ impl SeatedWorld {
         } else {
             self.world.bodies[palm]
                 .position()
-                .inverse_transform_point(rim_f32)
+                .inverse_transform_point(point_f32)
         };
         let joint = SphericalJointBuilder::new()
-            .local_anchor1(wheel_local)
+            .local_anchor1(body_local)
             .local_anchor2(palm_local)
             .contacts_enabled(false);
-        let joint = self
-            .world
-            .insert_impulse_joint(self.wheel.body(), palm, joint);
-        let on_wheel_rad = rim_angle_rad - self.wheel.angle_rad();
-        let hand = &mut self.hands[side.index()];
-        hand.grasp = Some(Grasp {
-            joint,
-            on_wheel_rad,
-            over_since: None,
-        });
-        hand.via = None;
-        hand.force = None;
-        Ok(())
+        self.world.insert_impulse_joint(body, palm, joint)
     }
 
-    /// Lets go of the rim with the hand on `side` (nothing if it holds nothing): its grasp joint
-    /// is removed, and the hand goes where its target sends it.
+    /// Lets go of what the hand on `side` holds, the rim or a handle (nothing if it holds
+    /// nothing): its grasp joint is removed, and the hand goes where its target sends it. A
+    /// hand letting go of the handbrake's grip lets its button out.
     pub fn release(&mut self, side: Side) {
         let hand = &mut self.hands[side.index()];
         hand.force = None;
         if let Some(grasp) = hand.grasp.take() {
             self.world.remove_impulse_joint(grasp.joint);
             self.squeeze_n = None;
+            if grasp.on == GraspedOn::Handle(Handle::HandbrakeGrip) {
+                self.hold_handbrake_button(false);
+            }
+        }
+    }
+
+    /// How the hand on `side` reaches `point` (car frame, m): the arm's IK for its grasping
+    /// point from the joint targets it was last sent (the robot's other joints as seated), the
+    /// residual of the best pose within the joint limits and that pose's smallest margin to a
+    /// limit. Moves nothing: a figure of where a hand can work.
+    pub fn reach(&self, side: Side, point: Point3<f64>) -> Reach {
+        let hand = self.hand(side);
+        let target = self.pelvis_iso.inverse()
+            * Isometry3::from_parts(Translation3::from(point.coords), UnitQuaternion::identity());
+        let solution = match solve(
+            &self.kinematics,
+            &hand.chain,
+            &self.posture,
+            &target,
+            &hand.q,
+            &IkConfig::default(),
+        ) {
+            Ok(solution) => solution,
+            Err(unreachable) => unreachable.best,
+        };
+        let (margin_rad, tightest) = solution
+            .q
+            .iter()
+            .zip(hand.chain.limits())
+            .map(|(&q, &(lo, hi))| (q - lo).min(hi - q))
+            .enumerate()
+            .map(|(i, margin)| (margin, i))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((f64::INFINITY, 0));
+        Reach {
+            residual_m: solution.residual_m,
+            margin_rad,
+            tightest_joint: hand
+                .chain
+                .joint_names()
+                .get(tightest)
+                .cloned()
+                .unwrap_or_default(),
+            q: solution.q,
         }
     }
 
@@ -385,37 +487,52 @@ impl SeatedWorld {
                 if step + 1 - since >= self.slip_steps {
                     self.world.remove_impulse_joint(grasp.joint);
                     // Keeps the force of this step for the squeeze and the readings.
-                    let on_wheel_rad = grasp.on_wheel_rad;
+                    let on = grasp.on;
                     hand.grasp = None;
-                    slips.push((hand.side, on_wheel_rad, magnitude));
+                    slips.push((hand.side, on, magnitude));
                 }
             } else {
                 grasp.over_since = None;
             }
         }
         self.squeeze_n = self.squeeze(&slips);
-        slips
-            .into_iter()
-            .map(|(side, _, force_n)| Slip {
+        let wheel_rad = self.wheel.angle_rad();
+        let mut reported = Vec::with_capacity(slips.len());
+        for (side, on, force_n) in slips {
+            let held = match on {
+                GraspedOn::Rim { on_wheel_rad } => Held::Rim {
+                    rim_angle_rad: on_wheel_rad + wheel_rad,
+                },
+                GraspedOn::Handle(handle) => {
+                    // A button nobody holds springs out.
+                    if handle == Handle::HandbrakeGrip {
+                        self.hold_handbrake_button(false);
+                    }
+                    Held::Handle(handle)
+                }
+            };
+            reported.push(Slip {
                 time_s: t,
                 side,
                 force_n,
-            })
-            .collect()
+                held,
+            });
+        }
+        reported
     }
 
     /// The internal force between the hands through the rim over the last step, N: half the
     /// difference of their grasp forces along the line between their rim points (`None`
     /// unless both held the rim during the step). `slipped` are the grasps that broke at its
-    /// end, with their rim points.
-    fn squeeze(&self, slipped: &[(Side, f64, f64)]) -> Option<f64> {
+    /// end, with what they held.
+    fn squeeze(&self, slipped: &[(Side, GraspedOn, f64)]) -> Option<f64> {
         let held = |side: Side| {
             let hand = self.hand(side);
             let on_wheel = hand.held_on_wheel_rad().or_else(|| {
-                slipped
-                    .iter()
-                    .find(|(s, _, _)| *s == side)
-                    .map(|&(_, angle, _)| angle)
+                slipped.iter().find_map(|&(s, on, _)| match on {
+                    GraspedOn::Rim { on_wheel_rad } if s == side => Some(on_wheel_rad),
+                    _ => None,
+                })
             })?;
             Some((on_wheel, hand.force?))
         };

@@ -7,7 +7,10 @@
 //!   grasps that slipped.
 //! - Hands (`hands.rs`): [`SeatedWorld::grasp`] / [`SeatedWorld::release`] a rim point,
 //!   [`SeatedWorld::command_hand`] a task-space target, [`SeatedWorld::control_hands`] at the
-//!   control rate. Feet (`feet.rs`): [`SeatedWorld::command_pedal`],
+//!   control rate, [`SeatedWorld::reach`] a point's reachability. Handles (`handles.rs`):
+//!   [`SeatedWorld::grasp_handle`] the lever's knob, the stalk's tip or the handbrake's grip,
+//!   [`SeatedWorld::held`], [`SeatedWorld::set_handbrake_button`], and the mechanisms'
+//!   readings (gear, stalk detent, handbrake on). Feet (`feet.rs`): [`SeatedWorld::command_pedal`],
 //!   [`SeatedWorld::control_feet`], pressing by contact.
 //! - Readings (`reading.rs`): hand poses, grasps and their forces, the squeeze between the
 //!   hands, pedal contact, a bit-exact state hash.
@@ -36,6 +39,7 @@ mod car_frame;
 mod config;
 mod error;
 mod feet;
+mod handles;
 mod hands;
 mod limb;
 mod reading;
@@ -46,8 +50,9 @@ use error::Detail;
 pub use error::{GraspError, GraspErrorKind, WorldError, WorldErrorKind, GRAB_CAPTURE_M};
 pub use feet::foot_for;
 use feet::Foot;
+pub use handles::{Handle, Held, StalkDetent};
 use hands::Hand;
-pub use hands::HandTarget;
+pub use hands::{HandTarget, Reach};
 pub use limb::{Limb, Side};
 pub use reading::{impulse_joint_force, substep_dt, substeps};
 
@@ -64,6 +69,9 @@ pub struct Slip {
     pub side: Side,
     /// The force through the grasp when it broke, N.
     pub force_n: f64,
+    /// What it held: the rim (at the angle of the rim point it held, as the driver saw it when
+    /// it broke) or a handle.
+    pub held: Held,
 }
 
 /// The seated robot in the whole cockpit, its hands resting on the rim at 9 and 3 o'clock (not
@@ -110,6 +118,8 @@ pub struct SeatedWorld {
     /// The internal force between the hands through the rim over the last step, N, when both
     /// held it.
     squeeze_n: Option<f64>,
+    /// Whether the handbrake's release button is held in (only while a hand holds the grip).
+    handbrake_button_in: bool,
 }
 
 /// A point on the rim in the car frame at `phi` (rad from the top as the driver sees it,
@@ -264,6 +274,7 @@ impl SeatedWorld {
             steps: 0,
             dt,
             squeeze_n: None,
+            handbrake_button_in: false,
         })
     }
 
