@@ -262,20 +262,25 @@ fn the_right_hand_shifts_through_the_h_pattern_by_the_knob() {
 }
 
 /// Moves a held handle along `path` (its point at a fraction of the way) over `duration_s`,
-/// then holds it at the end for `hold_s`.
+/// then holds it at the end for `hold_s`; returns the largest grasp force seen, N.
 fn carry(
     world: &mut SeatedWorld,
     side: Side,
     path: impl Fn(f64) -> Vector3<f64>,
     duration_s: f64,
     hold_s: f64,
-) {
+) -> f64 {
     let periods = ((duration_s + hold_s) / PERIOD_S).round() as usize;
+    let mut strongest: f64 = 0.0;
     let slips = drive(world, periods, |world, period| {
+        if let Some(force) = world.grasp_force(side) {
+            strongest = strongest.max(force.length() as f64);
+        }
         let s = ramp((period + 1) as f64 * PERIOD_S / duration_s);
         world.command_hand(side, target(path(s)));
     });
     assert_eq!(slips, Vec::new());
+    strongest
 }
 
 /// Keeps the hand on `side` where it is for `seconds`.
@@ -300,7 +305,7 @@ fn the_left_hand_pushes_the_stalk_up_into_the_left_detent_where_it_stays() {
         .grasp_handle(Side::Left, Handle::StalkTip)
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(world.stalk_detent(), StalkDetent::Off);
-    carry(
+    let peak = carry(
         &mut world,
         Side::Left,
         |s| stalk_tip(&cockpit, d * s),
@@ -309,7 +314,7 @@ fn the_left_hand_pushes_the_stalk_up_into_the_left_detent_where_it_stays() {
     );
     let pushed = world.stalk_angle_rad();
     println!(
-        "pushed up: {pushed:.4} rad, detent {:?}",
+        "pushed up: {pushed:.4} rad, detent {:?}, peak grasp force {peak:.1} N",
         world.stalk_detent()
     );
     assert_eq!(world.stalk_detent(), StalkDetent::Left);
@@ -345,7 +350,7 @@ fn the_right_hand_pulls_the_handbrake_on_with_the_button_and_lowers_it_again() {
         .unwrap_or_else(|e| panic!("{e}"));
     world.set_handbrake_button(true);
     assert!(world.handbrake_button());
-    carry(
+    let peak = carry(
         &mut world,
         Side::Right,
         |s| handbrake_grip(&cockpit, up * s),
@@ -353,7 +358,10 @@ fn the_right_hand_pulls_the_handbrake_on_with_the_button_and_lowers_it_again() {
         0.5,
     );
     let pulled = world.handbrake_angle_rad();
-    println!("pulled up with the button in: {pulled:.4} rad of {up:.4}");
+    println!("pulled up with the button in: {pulled:.4} rad of {up:.4}, peak {peak:.1} N");
+    // The return spring (18 N·m preload, 38.6 N·m/rad over the 0.3 m lever) needs about 124 N
+    // at the grip at 0.5 rad: the pull comes close to the 150 N grip (measured: 143 N peak).
+    assert!(peak < WorldConfig::default().grip_strength_n, "{peak} N");
     assert!(world.handbrake_on(), "{pulled} rad");
     world.set_handbrake_button(false);
     stay(&mut world, Side::Right, 0.3);
@@ -377,7 +385,7 @@ fn the_right_hand_pulls_the_handbrake_on_with_the_button_and_lowers_it_again() {
         .grasp_handle(Side::Right, Handle::HandbrakeGrip)
         .unwrap_or_else(|e| panic!("{e}"));
     world.set_handbrake_button(true);
-    carry(
+    let peak = carry(
         &mut world,
         Side::Right,
         |s| handbrake_grip(&cockpit, held * (1.0 - s)),
@@ -385,7 +393,7 @@ fn the_right_hand_pulls_the_handbrake_on_with_the_button_and_lowers_it_again() {
         0.5,
     );
     let lowered = world.handbrake_angle_rad();
-    println!("lowered with the button in: {lowered:.4} rad");
+    println!("lowered with the button in: {lowered:.4} rad, peak {peak:.1} N");
     assert!(!world.handbrake_on());
     assert!(lowered < 0.05, "{lowered} rad");
     // Letting go lets the button out.
@@ -451,6 +459,15 @@ fn a_handle_grasp_is_refused_beyond_the_capture_tolerance_released_and_slips_whe
         .grasp_handle(Side::Left, Handle::LeverKnob)
         .expect_err("the right hand holds it");
     assert_eq!(other.kind(), GraspErrorKind::HeldByOther);
+    let at = world.handle_point(Handle::LeverKnob);
+    assert_eq!(
+        other.to_string(),
+        format!(
+            "the left hand cannot grasp the gear lever's knob ({:.3}, {:.3}, {:.3}) m: the right \
+             hand holds it",
+            at.x, at.y, at.z
+        )
+    );
     stay(&mut world, Side::Right, 0.2);
     assert!(world.grasp_force(Side::Right).is_some());
     world.release(Side::Right);
