@@ -1,12 +1,14 @@
 //! The hands of the seated world, shaped like its feet: [`SeatedWorld::grasp`] and
 //! [`SeatedWorld::release`] a point of the rim, [`SeatedWorld::command_hand`] a task-space
 //! target, [`SeatedWorld::control_hands`] at the control rate (IK toward the targets, joint
-//! targets within the velocity limits). A grasp is a ball joint between the hand's grasping
-//! point and the rim (an impulse joint: two hands on one wheel close a kinematic loop), which
-//! breaks when the force through it stays above the grip for the slip time.
+//! targets within the velocity limits), [`SeatedWorld::reach`] a point's reachability. A grasp
+//! is a ball joint between the hand's grasping point and the rim (an impulse joint: two hands
+//! on one wheel close a kinematic loop) or a mechanism's handle (`handles.rs` makes those with
+//! the same joint), which breaks when the force through it stays above the grip for the slip
+//! time.
 //!
-//! Not here: where a hand should go (a run or an execution module decides), or what the hands
-//! read back (`reading.rs`).
+//! Not here: where a hand should go (a run or an execution module decides), the handles and
+//! the mechanisms' readings (`handles.rs`), or what the hands read back (`reading.rs`).
 
 use super::error::{GraspError, GraspErrorKind, GRAB_CAPTURE_M};
 use super::{
@@ -379,8 +381,8 @@ impl SeatedWorld {
     /// a [`HandTarget::Pose`]) from the last joint targets, each joint target moved by at most
     /// its velocity limit over `period_s`. A free hand goes along a straight line to its target
     /// at 0.3 m/s and is sent past it by what it lacks of it, integrated (its arm sags under
-    /// its motors' stiffness); a holding hand keeps the correction it had (the rim carries it:
-    /// integrating against the rim would wind up). Returns the largest IK position residual, m
+    /// its motors' stiffness); a holding hand keeps the correction it had (what it holds, the
+    /// rim or a handle, carries it: integrating against it would wind up). Returns the largest IK position residual, m
     /// (0 when no hand has a target). A target out of reach sends the hand to the best pose
     /// within the joint limits. Call at the control rate.
     pub fn control_hands(&mut self, period_s: f64) -> f64 {
