@@ -27,8 +27,11 @@ use chauffeur_interpreter::plant::{
 };
 use chauffeur_physics::cockpit::{CockpitConfig, Gear as PhysicsGear, PedalKind};
 use chauffeur_physics::robot::Kinematics;
-use chauffeur_physics::world::{HandTarget, SeatedWorld, Side, WorldConfig, GRAB_CAPTURE_M};
+use chauffeur_physics::world::{
+    HandTarget, Handle, SeatedWorld, Side, WorldConfig, GRAB_CAPTURE_M,
+};
 use rapier3d::na::{Point3, Vector3 as NaVector};
+use std::f64::consts::TAU;
 
 /// A hand's limits as the execution modules plan with them: below the world's free-hand speed
 /// (0.3 m/s, the speed its targets move at), so that a trajectory's target never runs ahead of
@@ -53,6 +56,19 @@ pub const FOOT_LIMITS: LimbLimits = LimbLimits {
     max_speed_mps: 0.4,
     max_accel_mps2: 2.0,
 };
+
+/// How much of the wheel's shortfall from the angle its hands imply is added to their bias
+/// each control period, and the largest bias, rad (5°).
+const WHEEL_INTEGRAL: f64 = 0.1;
+const WHEEL_BIAS_MAX_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// How much of a held mechanism's shortfall from its reference is added to its hand's bias
+/// each control period.
+const REFERENCE_INTEGRAL: f64 = 0.1;
+/// The same for the handbrake, whose return spring (up to 45 N·m, 150 N at the grip) lands on
+/// the hand at once when the release button lets the pawl go: at 0.1 the lever fell 0.27 rad
+/// before the hand caught it (measured).
+const HANDBRAKE_INTEGRAL: f64 = 0.4;
 
 /// The physics plant's precision (see [`Tolerances`]): a release is clear within 1 cm (a free
 /// arm under its motors settles to a few mm of its target in about a second), a press within
@@ -91,6 +107,12 @@ struct LimbRecord {
     command: Option<LimbCommand>,
     grasp: Grasp,
     pending: Option<(Control, Grip)>,
+    /// How far past its reference a held lever, stalk or handbrake is sent, in the control's
+    /// own coordinates (select and shift for the lever; the angle, in the first, for the
+    /// others), rad: the integral of what the mechanism lacks of the reference, so that the
+    /// hand pushes through the detents' and springs' torques its motors' stiffness gives
+    /// under. Cleared when the limb lets go.
+    reference_bias: (f64, f64),
 }
 
 /// The run's figures the physics plant measures.
@@ -109,6 +131,9 @@ pub struct PhysicsPlant {
     limbs: [LimbRecord; 4],
     /// Set once a step went unstable: the world is not stepped again.
     broken: Option<String>,
+    /// How far along the rim past their commanded points the hands on the wheel are sent, rad
+    /// (see [`PhysicsPlant::update_wheel_bias`]).
+    wheel_bias_rad: f64,
     figures: PhysicsFigures,
 }
 
@@ -128,6 +153,16 @@ fn pedal_kind(control: Control) -> Option<PedalKind> {
         Control::Accelerator => Some(PedalKind::Accelerator),
         Control::Brake => Some(PedalKind::Brake),
         Control::Clutch => Some(PedalKind::Clutch),
+        _ => None,
+    }
+}
+
+/// The handle of a control a hand holds by one (the wheel's rim is held by angle).
+fn handle_of(control: Control) -> Option<Handle> {
+    match control {
+        Control::GearLever => Some(Handle::LeverKnob),
+        Control::Stalk => Some(Handle::StalkTip),
+        Control::Handbrake => Some(Handle::HandbrakeGrip),
         _ => None,
     }
 }
@@ -165,8 +200,7 @@ impl PhysicsPlant {
         let mut world = SeatedWorld::new(cockpit, robot, kinematics, &config.world)
             .map_err(|e| format!("the physics world cannot be set up: {e}"))?;
         if config.handbrake_on {
-            let travel = cockpit.handbrake.travel_rad;
-            world.handbrake.place(&mut world.world, travel);
+            world.place_handbrake(cockpit.handbrake.travel_rad);
         }
         let mut plant = PhysicsPlant {
             world,
@@ -176,8 +210,10 @@ impl PhysicsPlant {
                 command: None,
                 grasp: Grasp::Free,
                 pending: None,
+                reference_bias: (0.0, 0.0),
             }),
             broken: None,
+            wheel_bias_rad: 0.0,
             figures: PhysicsFigures::default(),
         };
         for limb in Limb::ALL {
@@ -205,22 +241,53 @@ impl PhysicsPlant {
         }
     }
 
-    /// Where a held control's reference puts the point its limb holds.
-    fn reference_point(&self, reference: ControlReference) -> Option<Vec3> {
+    /// Where a held control's reference puts the point its limb holds, the limb's bias added
+    /// (and updated from how far the control is from the reference now).
+    fn reference_point(&mut self, limb: Limb, reference: ControlReference) -> Option<Vec3> {
+        let reading = self.controls();
         let g = &self.geometry;
+        let (a, b) = (g.gate_angle_rad, g.shift_angle_rad);
+        let bias = &mut self.limbs[limb.index()].reference_bias;
+        let gain = match reference {
+            ControlReference::Handbrake { .. } => HANDBRAKE_INTEGRAL,
+            _ => REFERENCE_INTEGRAL,
+        };
+        let mut integrate = |error: (f64, f64), limit: (f64, f64)| {
+            bias.0 = (bias.0 + gain * error.0).clamp(-limit.0, limit.0);
+            bias.1 = (bias.1 + gain * error.1).clamp(-limit.1, limit.1);
+            *bias
+        };
         Some(match reference {
             ControlReference::Lever {
                 select_rad,
                 shift_rad,
-            } => g.knob(select_rad, shift_rad),
-            ControlReference::Stalk(angle) => g.stalk_tip(angle),
-            ControlReference::Handbrake { angle_rad, .. } => g.handbrake_grip(angle_rad),
+            } => {
+                let error = (
+                    select_rad - reading.lever.select_rad,
+                    shift_rad - reading.lever.shift_rad,
+                );
+                let (ds, dh) = integrate(error, (0.5 * a, 0.5 * b));
+                g.knob(select_rad + ds, shift_rad + dh)
+            }
+            ControlReference::Stalk(angle) => {
+                let d = g.stalk_detent_rad;
+                let (da, _) = integrate((angle - reading.stalk_angle_rad, 0.0), (0.5 * d, 0.0));
+                g.stalk_tip((angle + da).clamp(-1.2 * d, 1.2 * d))
+            }
+            ControlReference::Handbrake { angle_rad, .. } => {
+                let error = angle_rad - reading.handbrake.angle_rad;
+                let (da, _) = integrate((error, 0.0), (0.6, 0.0));
+                // Never past the lever's stops: pushed against one, the bias would wind up
+                // until the grip slips (measured: at the top of the travel).
+                g.handbrake_grip((angle_rad + da).clamp(0.0, g.handbrake_travel_rad))
+            }
             ControlReference::Travel(_) => return None,
         })
     }
 
     /// Turns each limb's command into the world's.
     fn send_commands(&mut self) {
+        self.update_wheel_bias();
         for limb in Limb::ALL {
             let record = &self.limbs[limb.index()];
             let Some(command) = record.command else {
@@ -229,17 +296,28 @@ impl PhysicsPlant {
             let side = side_of(limb);
             let held = record.grasp.control();
             if is_hand(limb) {
-                let point = match command {
-                    LimbCommand::Point { position, .. } => Some(position),
-                    LimbCommand::Control(reference) => {
-                        if let ControlReference::Handbrake { button, .. } = reference {
-                            if held == Some(Control::Handbrake) {
-                                self.world.handbrake.set_button(button);
+                let point =
+                    match command {
+                        LimbCommand::Point { position, .. } => match &record.grasp {
+                            // A hand on the rim goes along it by the wheel's bias: both hands alike,
+                            // so they stay coupled.
+                            Grasp::Holding {
+                                control: Control::Wheel,
+                                ..
+                            } => Some(self.geometry.rim_point(
+                                self.geometry.rim_angle_of(position) + self.wheel_bias_rad,
+                            )),
+                            _ => Some(position),
+                        },
+                        LimbCommand::Control(reference) => {
+                            if let ControlReference::Handbrake { button, .. } = reference {
+                                if held == Some(Control::Handbrake) {
+                                    self.world.set_handbrake_button(button);
+                                }
                             }
+                            self.reference_point(limb, reference)
                         }
-                        self.reference_point(reference)
-                    }
-                };
+                    };
                 if let Some(p) = point {
                     self.world
                         .command_hand(side, HandTarget::Point(Point3::from(to_na(p))));
@@ -257,6 +335,41 @@ impl PhysicsPlant {
                 }
             }
         }
+    }
+
+    /// The wheel's bias from the hands on the rim: the mean of the wheel angles their points
+    /// imply (each point's rim angle less its grip's offset) against the sensed angle,
+    /// integrated, so that the hands hold the wheel where they mean to against its friction,
+    /// its centring and their arms' sag (measured without it: a lane change's −30° step ended
+    /// at −31.2°). Zero while no hand holds the rim.
+    fn update_wheel_bias(&mut self) {
+        let measured = self.world.wheel_angle_rad();
+        let implied: Vec<f64> = self
+            .limbs
+            .iter()
+            .filter_map(|record| match (&record.grasp, record.command) {
+                (
+                    Grasp::Holding {
+                        control: Control::Wheel,
+                        rim_offset_rad: Some(offset),
+                        ..
+                    },
+                    Some(LimbCommand::Point { position, .. }),
+                ) => {
+                    let angle = self.geometry.rim_angle_of(position) - offset;
+                    // Unwrapped next to the sensed angle.
+                    Some(angle + TAU * ((measured - angle) / TAU).round())
+                }
+                _ => None,
+            })
+            .collect();
+        if implied.is_empty() {
+            self.wheel_bias_rad = 0.0;
+            return;
+        }
+        let mean = implied.iter().sum::<f64>() / implied.len() as f64;
+        self.wheel_bias_rad = (self.wheel_bias_rad + WHEEL_INTEGRAL * (mean - measured))
+            .clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
     }
 
     /// Takes the grasps asked for whose limb has come within the capture tolerance.
@@ -283,12 +396,18 @@ impl PhysicsPlant {
                 (Control::Wheel, None) => continue,
                 (Control::Accelerator | Control::Brake | Control::Clutch, _) => None,
                 (Control::GearLever | Control::Stalk | Control::Handbrake, _) => {
-                    // Hands on the mechanisms' handles come with the world's handle grasps.
-                    continue;
+                    let Some(handle) = handle_of(control) else {
+                        continue;
+                    };
+                    if self.world.grasp_handle(side, handle).is_err() {
+                        continue;
+                    }
+                    None
                 }
             };
             let record = &mut self.limbs[limb.index()];
             record.pending = None;
+            record.reference_bias = (0.0, 0.0);
             record.grasp = Grasp::Holding {
                 control,
                 point: grip.point,
@@ -390,7 +509,7 @@ impl Plant for PhysicsPlant {
             handbrake: HandbrakeReading {
                 angle_rad: handbrake_rad,
                 on: self.geometry.handbrake_on_at(handbrake_rad),
-                button_pressed: self.world.handbrake.button_pressed(),
+                button_pressed: self.world.handbrake_button(),
             },
         }
     }
@@ -412,17 +531,14 @@ impl Plant for PhysicsPlant {
                     approach: g.pad_press_direction(pedal, travel),
                 }
             }
-            Control::GearLever => GrabSite {
-                position: g.knob(reading.lever.select_rad, reading.lever.shift_rad),
+            // As the kinematic plant's: the knob and the grip from above, the stalk from behind.
+            Control::GearLever | Control::Handbrake => GrabSite {
+                position: from_na(self.world.handle_point(handle_of(control)?)),
                 approach: down,
             },
             Control::Stalk => GrabSite {
-                position: g.stalk_tip(reading.stalk_angle_rad),
-                approach: down,
-            },
-            Control::Handbrake => GrabSite {
-                position: g.handbrake_grip(reading.handbrake.angle_rad),
-                approach: down,
+                position: from_na(self.world.handle_point(Handle::StalkTip)),
+                approach: Vec3::new(1.0, 0.0, 0.0),
             },
         })
     }
@@ -457,12 +573,13 @@ impl Plant for PhysicsPlant {
     fn release(&mut self, limb: Limb) {
         let record = &mut self.limbs[limb.index()];
         record.pending = None;
+        record.reference_bias = (0.0, 0.0);
         let held = std::mem::replace(&mut record.grasp, Grasp::Free);
         if is_hand(limb) {
-            if held.control() == Some(Control::Handbrake) {
-                self.world.handbrake.set_button(false);
-            }
             self.world.release(side_of(limb));
+            if held.control() == Some(Control::Handbrake) {
+                self.world.set_handbrake_button(false);
+            }
         } else if let Some(kind) = held.control().and_then(pedal_kind) {
             // Off the pad: the foot stays where it is until its next point.
             let here = self.world.foot_point(side_of(limb));
@@ -499,7 +616,14 @@ impl Plant for PhysicsPlant {
                                     from_na(self.world.hand_pose(slip.side).translation.vector)
                                         .distance(at)
                                 }
-                                _ => 0.0,
+                                Grasp::Holding { control, .. } => {
+                                    handle_of(*control).map_or(0.0, |handle| {
+                                        (self.world.hand_pose(slip.side).translation.vector
+                                            - self.world.handle_point(handle))
+                                        .norm()
+                                    })
+                                }
+                                Grasp::Free => 0.0,
                             };
                             record.grasp = Grasp::Free;
                             events.push(PlantEvent::Slip {

@@ -57,7 +57,11 @@ pub fn valid_stream(
             let mut referee = Referee::new(bindings, model.clone());
             let (_, violations) = referee.apply(Some(command), reaction.emitted());
             if !violations.iter().any(unexecutable) {
-                valid.push((command.clone(), generator.snapshot(), referee.model().clone()));
+                valid.push((
+                    command.clone(),
+                    generator.snapshot(),
+                    referee.model().clone(),
+                ));
             }
         }
         if valid.is_empty() {

@@ -491,7 +491,14 @@ impl<'b> Executor<'b> {
                         .iter()
                         .map(|&t| self.bindings.get(t))
                         .collect();
-                    match Module::start(&bound, plant, &self.grips) {
+                    let unit = &self.plan.units()[u];
+                    let wheel_goal_rad = (unit.control == Control::Wheel).then(|| {
+                        self.plan.ticks()[unit.tick]
+                            .model_after
+                            .wheel_angle_deg()
+                            .to_radians()
+                    });
+                    match Module::start(&bound, plant, &self.grips, wheel_goal_rad) {
                         Ok(module) => {
                             self.states[u] = State::Running {
                                 module: Box::new(module),

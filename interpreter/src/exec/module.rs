@@ -66,11 +66,13 @@ impl Module {
     /// Starts the action of `bindings` (one binding, or every member of a synchronized group,
     /// all on one control) from the plant's sensed state.
     /// `grips` are every bound grab (limb, control, point): where a turn may regrab the rim
-    /// and a press regain its pad.
+    /// and a press regain its pad. `wheel_goal_rad`, if known, is where the model leaves the
+    /// wheel after a turn (its arc is then taken to there, not from the sensed angle).
     pub fn start(
         bindings: &[&Binding],
         plant: &mut dyn Plant,
         grips: &[(Limb, Control, Grip)],
+        wheel_goal_rad: Option<f64>,
     ) -> Result<Module, FaultKind> {
         let Some(first) = bindings.first() else {
             return Ok(Module::Event(Event));
@@ -98,6 +100,7 @@ impl Module {
                     plant,
                     &hands,
                     arc_deg.to_radians(),
+                    wheel_goal_rad,
                     nominal_s,
                     &wheel_grips,
                 )?)

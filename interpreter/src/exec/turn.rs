@@ -86,12 +86,14 @@ fn reference(plant: &dyn Plant, hands: &[Hand], goal_rad: f64, nominal_s: f64) -
 }
 
 impl Turn {
-    /// Plans the turn from the sensed wheel angle; every hand must hold the rim. `grips` are
-    /// the grab points a hand may regrab at (each limb's wheel grabs with a rim angle).
+    /// Plans the turn from the sensed wheel angle to `goal_rad` (the model's angle after it,
+    /// where known) or else by `arc_rad`; every hand must hold the rim. `grips` are the grab
+    /// points a hand may regrab at (each limb's wheel grabs with a rim angle).
     pub fn start(
         plant: &dyn Plant,
         hands: &[Limb],
         arc_rad: f64,
+        goal_rad: Option<f64>,
         nominal_s: f64,
         grips: &[(Limb, Grip)],
     ) -> Result<Turn, FaultKind> {
@@ -117,7 +119,11 @@ impl Turn {
                 }
             }
         }
-        let goal_rad = plant.controls().wheel_angle_rad + arc_rad;
+        // The model's angle at the end, where the executor knows it: a turn relative to the
+        // sensed angle would carry every earlier turn's error and every drift after a release
+        // into the next (measured on the physics plant: 2.06° off after a lane change's four
+        // steps, past the 2° the model allows).
+        let goal_rad = goal_rad.unwrap_or(plant.controls().wheel_angle_rad + arc_rad);
         let reference = reference(plant, &members, goal_rad, nominal_s);
         Ok(Turn {
             hands: members,

@@ -222,36 +222,9 @@ impl Handbrake {
         angle_about(world, self.body, HANDBRAKE_AXIS)
     }
 
-    /// Puts the lever `angle_rad` up from lowered (within its travel), at rest, its pawl in
-    /// the highest tooth at or below it: how a car is parked with the handbrake on. For setting
-    /// a world up, before it steps.
-    pub fn place(&mut self, world: &mut PhysicsWorld, angle_rad: f64) {
-        let angle = if angle_rad.is_finite() {
-            angle_rad.clamp(0.0, self.params.travel_rad)
-        } else {
-            0.0
-        };
-        let [x, y, z] = self.params.pivot_m;
-        let pose = Pose::from_parts(
-            Vector::new(x as Real, y as Real, z as Real),
-            Rotation::from_axis_angle(HANDBRAKE_AXIS, angle as Real),
-        );
-        let body = &mut world.bodies[self.body];
-        body.set_position(pose, true);
-        body.set_linvel(Vector::ZERO, true);
-        body.set_angvel(Vector::ZERO, true);
-        // To a micro-radian: an angle of exactly n teeth (the full travel) is on its tooth.
-        self.ratchet_rad = (angle / self.params.tooth_rad + 1e-6).floor() * self.params.tooth_rad;
-    }
-
     /// Holds or lets go of the release button.
     pub fn set_button(&mut self, pressed: bool) {
         self.button = pressed;
-    }
-
-    /// Whether the release button is held in.
-    pub fn button_pressed(&self) -> bool {
-        self.button
     }
 
     /// The tooth the ratchet holds the lever at, rad (0 with the button held).
