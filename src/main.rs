@@ -240,6 +240,7 @@ enum ModeArg {
 enum RunPolicyArg {
     First,
     Random,
+    Sensor,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -334,6 +335,7 @@ fn main() -> ExitCode {
                 policy: policy.map(|p| match p {
                     RunPolicyArg::First => chauffeur_harness::PolicyKind::First,
                     RunPolicyArg::Random => chauffeur_harness::PolicyKind::Random,
+                    RunPolicyArg::Sensor => chauffeur_harness::PolicyKind::Sensor,
                 }),
                 timing: timing.map(|t| match t {
                     TimingArg::Async => chauffeur_interpreter::Timing::Async,

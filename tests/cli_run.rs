@@ -126,7 +126,7 @@ fn bad_usage_exits_2() {
     for args in [
         vec!["run"],
         vec!["run", "scenarios/runs/start_off.toml", "--timing", "sync"],
-        vec!["run", "scenarios/runs/start_off.toml", "--policy", "sensor"],
+        vec!["run", "scenarios/runs/start_off.toml", "--policy", "best"],
         vec!["run", "scenarios/runs/start_off.toml", "--seed", "-1"],
     ] {
         let out = chauffeur(&args);

@@ -7,18 +7,22 @@
 //!   checked where it is read, every error `file:line:col` naming the field;
 //! - [`diagnostic`]: the codes (`H0xx`) of what can be wrong in a scenario or its stream;
 //! - [`geometry`]: the kinematic plant's geometry from the scenario's cockpit file;
+//! - [`policy`]: the sensor-aware choice policy (`policy = "sensor"`): each option scored by
+//!   REEM-C's arm IK at its grab points and arc ends (joint-limit margin), its travel and its
+//!   re-grabs, from a snapshot of the plant; and the joint margins of the grasps a run makes;
 //! - [`run`]: a scenario run on the kinematic plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
 //!   a summary).
 //!
 //! Not here: the physics plant (the physics world is not yet a plant; a scenario asking for it
-//! is refused), the sensor-aware choice policy, traces. The harness parses no grammar and
+//! is refused), traces. The harness parses no grammar and
 //! simulates no mechanism itself: those are the grammar, interpreter and physics crates'.
 
 #![warn(missing_docs)]
 
 pub mod diagnostic;
 pub mod geometry;
+pub mod policy;
 pub mod run;
 pub mod scenario;
 

@@ -17,9 +17,11 @@
 //! `controller_cycle_p99_us`, `controller_cycle_max_us`), which [`RunOptions::wall_time`]
 //! leaves out.
 //!
-//! Not here: the physics plant, the sensor-aware policy, traces, the model's violations (the
-//! grammar's business, `chauffeur generate` prints them).
+//! Not here: the physics plant, the sensor-aware policy's scoring ([`crate::policy`]; the run
+//! only refreshes the snapshot it reads), traces, the model's violations (the grammar's
+//! business, `chauffeur generate` prints them).
 
+use crate::policy::{ArmReach, GraspMargins, PlantSnapshot, SensorPolicy, SharedSnapshot};
 use crate::scenario::{timing_name, PlantKind, PolicyKind, Scenario};
 use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
 use chauffeur_grammar::system::{SystemGenerator, SystemIgnore, SystemReaction};
@@ -29,7 +31,9 @@ use chauffeur_interpreter::exec::{
 use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant, Plant, PlantEvent};
 use chauffeur_interpreter::CockpitModel;
 use serde::Serialize;
+use std::cell::RefCell;
 use std::io::Write;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// What the command line may change in a scenario, and what the output holds.
@@ -183,7 +187,7 @@ pub struct Summary {
     pub scenario: String,
     /// `kinematic`.
     pub plant: &'static str,
-    /// `first` or `random`.
+    /// `first`, `random` or `sensor`.
     pub policy: &'static str,
     /// `async` or `ticks`.
     pub timing: &'static str,
@@ -236,6 +240,9 @@ pub struct Summary {
     /// The longest control period's work, wall-clock µs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub controller_cycle_max_us: Option<f64>,
+    /// The smallest joint-limit margin of REEM-C's arm IK at the points where the hands took
+    /// hold, rad ([`crate::policy::GraspMargins`]); `null` if no hand took hold.
+    pub min_joint_margin_rad: Option<f64>,
 }
 
 /// An accepted command whose line is not written yet.
@@ -335,9 +342,21 @@ pub fn run(
         plant.as_ref(),
     )
     .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
-    let policy: Box<dyn ChoicePolicy> = match policy_kind {
+    // The arms' IK, for the sensor policy and the grasps' margins; what the policy reads of
+    // the plant, refreshed before every reaction.
+    let reach = ArmReach::new(
+        &scenario.cockpit,
+        &scenario.cockpit_path,
+        &scenario.geometry,
+    )
+    .map_err(|e| RunFailure::Start(RunError(format!("the robot's arms: {e}"))))?;
+    let mut margins = GraspMargins::new(reach.clone());
+    let snapshot: SharedSnapshot =
+        Rc::new(RefCell::new(PlantSnapshot::of(plant.as_ref(), bindings)));
+    let policy: Box<dyn ChoicePolicy + '_> = match policy_kind {
         PolicyKind::First => Box::new(FirstPolicy),
         PolicyKind::Random => Box::new(RandomPolicy::new(scenario.seed)),
+        PolicyKind::Sensor => Box::new(SensorPolicy::new(bindings, reach, snapshot.clone())),
     };
     let mut generator = SystemGenerator::new(system, Config::default(), policy)
         .map_err(|e| RunFailure::Start(RunError(e.to_string())))?;
@@ -393,6 +412,7 @@ pub fn run(
                 break;
             }
             next += 1;
+            snapshot.borrow_mut().refresh(plant.as_ref(), bindings);
             let reaction = match generator.react(&command.name) {
                 Ok(reaction) => reaction,
                 Err(e) => {
@@ -476,6 +496,7 @@ pub fn run(
             && previous_task.is_none_or(|task| executor.task_finished(task))
         {
             finished_input = true;
+            snapshot.borrow_mut().refresh(plant.as_ref(), bindings);
             let ending = generator.finish().map_err(|e| {
                 RunFailure::Start(RunError(format!("at end of input at {now:.3} s: {e}")))
             })?;
@@ -499,7 +520,9 @@ pub fn run(
         if now + ARRIVAL_EPSILON_S >= scenario.stop_after_s {
             break RunEnd::Timeout;
         }
-        match executor.step(plant.as_mut()) {
+        let progress_made = executor.step(plant.as_mut());
+        margins.observe(plant.as_ref());
+        match progress_made {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
             // Everything has arrived and finished: what is left is writing it.
@@ -612,6 +635,7 @@ pub fn run(
         max_grip_force_n: micro(turns.max_grip_force_n),
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
+        min_joint_margin_rad: margins.min_margin_rad().map(micro),
     };
     progress(&format!(
         "chauffeur run: {:9.3} s  {}{}",

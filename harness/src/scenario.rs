@@ -5,7 +5,7 @@
 //! system = "../systems/cockpit.toml"       # its bindings come with it
 //! disturbance = "../disturbances/road_class_c.toml"   # optional
 //! seed = 1
-//! policy = "first"                         # first | random
+//! policy = "first"                         # first | random | sensor
 //! timing = "async"                         # async | ticks
 //! plant = "kinematic"                      # kinematic
 //! stop_after_s = 120.0
@@ -61,6 +61,9 @@ pub enum PolicyKind {
     First,
     /// Uniformly at random, from the scenario's seed.
     Random,
+    /// The option the robot does best from where it is: reachable with the most joint margin,
+    /// the least travel and the fewest re-grabs ([`crate::policy`]).
+    Sensor,
 }
 
 impl PolicyKind {
@@ -69,6 +72,7 @@ impl PolicyKind {
         match self {
             PolicyKind::First => "first",
             PolicyKind::Random => "random",
+            PolicyKind::Sensor => "sensor",
         }
     }
 }
@@ -469,16 +473,11 @@ fn read_policy(value: &Spanned<String>) -> Result<PolicyKind, Diagnostic> {
     match value.get_ref().as_str() {
         "first" => Ok(PolicyKind::First),
         "random" => Ok(PolicyKind::Random),
-        "sensor" => Err(error(
-            Code::ScenarioNotYet,
-            span(value),
-            "`policy` is \"sensor\": the sensor-aware policy is not built yet; use policy = \"first\" or \"random\"",
-            Code::ScenarioNotYet.help(),
-        )),
+        "sensor" => Ok(PolicyKind::Sensor),
         _ => Err(unknown_word(
             "policy",
             value,
-            "\"first\" or \"random\" (\"sensor\" is not built yet)",
+            "\"first\", \"random\" or \"sensor\"",
         )),
     }
 }

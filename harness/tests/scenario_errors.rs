@@ -157,13 +157,8 @@ fn hostile_scenarios_get_their_exact_header() {
         ),
         (
             "policy",
-            "policy = \"sensor\"".into(),
-            "s.toml:4:10: error: `policy` is \"sensor\": the sensor-aware policy is not built yet; use policy = \"first\" or \"random\" [H004]".into(),
-        ),
-        (
-            "policy",
             "policy = \"best\"".into(),
-            "s.toml:4:10: error: `policy` is \"best\", expected \"first\" or \"random\" (\"sensor\" is not built yet) [H003]".into(),
+            "s.toml:4:10: error: `policy` is \"best\", expected \"first\", \"random\" or \"sensor\" [H003]".into(),
         ),
         (
             "policy",
