@@ -9,6 +9,8 @@
 //! `SEEDS` (default 20): seeds 1..=SEEDS. The kinematic plant has no car body, so the road is
 //! checked but not applied; the table shows what that does to the figures.
 
+use chauffeur_grammar::generator::{Choice, ChoicePolicy, Config};
+use chauffeur_grammar::system::{SystemGenerator, SystemTerminal};
 use chauffeur_harness::policy::{ArmReach, PlantSnapshot, SensorPolicy};
 use chauffeur_harness::run::RunFailure;
 use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
@@ -154,7 +156,66 @@ fn compare() -> Result<(), String> {
         "compare_policies: {runs} runs in {:.1} s of wall time",
         wall.elapsed().as_secs_f64()
     );
+    println!();
+    for name in SCENARIOS {
+        census(&scenario(&root, name, 1, None)?)?;
+    }
     time_a_choice(&root)
+}
+
+/// Records every choice the generator asks for (component, options), taking the first.
+struct Census<'s> {
+    system: &'s chauffeur_grammar::system::System,
+    asked: Vec<String>,
+}
+
+impl ChoicePolicy for Census<'_> {
+    fn choose(&mut self, choice: &Choice<'_>) -> usize {
+        let options: Vec<String> = choice
+            .options()
+            .map(|terminals| match choice.component() {
+                Some(component) => terminals
+                    .iter()
+                    .map(|&terminal| {
+                        self.system.name_of(SystemTerminal {
+                            component,
+                            terminal,
+                        })
+                    })
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                None => format!("{} central terminals", terminals.len()),
+            })
+            .collect();
+        self.asked.push(options.join(" \\| "));
+        0
+    }
+}
+
+/// The choices a scenario's commands meet when the first option is always taken (the path
+/// `first` and, measured above, `sensor` take), printed.
+fn census(scenario: &Scenario) -> Result<(), String> {
+    let mut census = Census {
+        system: &scenario.system,
+        asked: Vec::new(),
+    };
+    {
+        let mut generator = SystemGenerator::new(&scenario.system, Config::default(), &mut census)
+            .map_err(|e| e.to_string())?;
+        for command in &scenario.commands {
+            generator.react(&command.name).map_err(|e| e.to_string())?;
+        }
+        generator.finish().map_err(|e| e.to_string())?;
+    }
+    println!(
+        "{}: {} choices on the first path",
+        scenario.path.display(),
+        census.asked.len()
+    );
+    for asked in &census.asked {
+        println!("  - {asked}");
+    }
+    Ok(())
 }
 
 /// How long the sensor policy takes for StartOff's choice of the wheel's two grab points
@@ -190,16 +251,16 @@ fn time_a_choice(root: &Path) -> Result<(), String> {
         &scenario.geometry,
     )?;
     let snapshot = Rc::new(RefCell::new(PlantSnapshot::of(&plant, bindings)));
-    let mut policy = SensorPolicy::new(bindings, reach, snapshot.clone());
+    let mut policy = SensorPolicy::new(&scenario.system, bindings, reach, snapshot.clone());
     let cold = Instant::now();
-    let chosen = policy.choose_among(Some(l1.component), &options);
+    let chosen = policy.choose_among(Some(l1.component), None, &options);
     let cold_us = cold.elapsed().as_secs_f64() * 1e6;
     let solves = policy.reach().solves();
     let n = 10_000;
     let warm = Instant::now();
     for _ in 0..n {
         snapshot.borrow_mut().refresh(&plant, bindings);
-        std::hint::black_box(policy.choose_among(Some(l1.component), &options));
+        std::hint::black_box(policy.choose_among(Some(l1.component), None, &options));
     }
     let warm_us = warm.elapsed().as_secs_f64() * 1e6 / n as f64;
     println!();

@@ -36,6 +36,17 @@
 //! comfort shortfall (0.2 rad) costs 2 s, a little more than a wheel re-grab (0.8 s + 0.8 s
 //! nominal): the policy goes near a joint limit only to save more motion than a re-grab.
 //!
+//! Costs within [`TIE_S`] are a tie, which goes to the lowest index.
+//!
+//! What the policy cannot see: the terminals of options it was not asked about (a component
+//! with one option emits without asking). Within one reaction it moves its prediction by the
+//! options it chose, not by those; a hand the prediction still has on the wheel that an option
+//! grabs the wheel with again was taken elsewhere by them (a hand-over to the lever, the
+//! handbrake or the stalk and back). When the choice is the reaction to a shared command that
+//! reached another component first (`StopWorkWithLever` reaches the lever, then the wheel),
+//! the hand comes from its grab point on that component's control (the knob); otherwise its
+//! travel is not counted.
+//!
 //! Not here: what the grammar allows (the options come from the generator), the future
 //! beyond an option's own terminals (a grab point is not judged by the turns that may follow
 //! it), the legs' IK (a foot's points are scored by their travel alone: the pedals have one pad
@@ -43,7 +54,7 @@
 //! (its terminals are component commands, not motions: the lowest index is taken).
 
 use chauffeur_grammar::generator::{Choice, ChoicePolicy};
-use chauffeur_grammar::system::{ComponentId, SystemTerminal};
+use chauffeur_grammar::system::{ComponentId, System, SystemTerminal};
 use chauffeur_grammar::TerminalId;
 use chauffeur_interpreter::action::{Act, Action, Control, Limb};
 use chauffeur_interpreter::plant::{CockpitGeometry, GrabSite, Grasp, LimbLimits, Plant, Vec3};
@@ -66,6 +77,10 @@ pub const COMFORT_MARGIN_RAD: f64 = 0.2;
 
 /// What each radian of margin short of [`COMFORT_MARGIN_RAD`] costs, s/rad.
 pub const MARGIN_COST_S_PER_RAD: f64 = 10.0;
+
+/// Costs closer than this are a tie, s: options equal but for rounding (two grab points
+/// mirrored about the hand) go to the lower index on every platform.
+pub const TIE_S: f64 = 1e-9;
 
 /// What the policy reads of the plant, taken at one instant.
 #[derive(Clone, Debug, PartialEq)]
@@ -391,6 +406,7 @@ impl Prediction {
 
 /// The sensor-aware policy (see the module's documentation).
 pub struct SensorPolicy<'b> {
+    system: &'b System,
     bindings: &'b BindingSet,
     reach: ArmReach,
     snapshot: SharedSnapshot,
@@ -402,10 +418,16 @@ pub struct SensorPolicy<'b> {
 }
 
 impl<'b> SensorPolicy<'b> {
-    /// A policy reading `snapshot`, with the terminals' meanings from `bindings` and the arms'
-    /// reach from `reach`.
-    pub fn new(bindings: &'b BindingSet, reach: ArmReach, snapshot: SharedSnapshot) -> Self {
+    /// A policy reading `snapshot`, with the terminals' meanings from `system`'s `bindings`
+    /// and the arms' reach from `reach`.
+    pub fn new(
+        system: &'b System,
+        bindings: &'b BindingSet,
+        reach: ArmReach,
+        snapshot: SharedSnapshot,
+    ) -> Self {
         SensorPolicy {
+            system,
             bindings,
             reach,
             snapshot,
@@ -425,12 +447,14 @@ impl<'b> SensorPolicy<'b> {
         &self.reach
     }
 
-    /// Chooses among `options` (each a list of terminals of `component`'s grammar): the index
-    /// of the cheapest, the lowest of equal ones. [`ChoicePolicy::choose`] comes here; a test
-    /// can too, with options of its own. `None` (the central grammar): 0.
+    /// Chooses among `options` (each a list of terminals of `component`'s grammar), reacting
+    /// to the component command `command` (its system name, `wheel.ToLeft` or a shared one):
+    /// the index of the cheapest, the lowest of equal ones. [`ChoicePolicy::choose`] comes
+    /// here; a test can too, with options of its own. `None` (the central grammar): 0.
     pub fn choose_among(
         &mut self,
         component: Option<ComponentId>,
+        command: Option<&str>,
         options: &[&[TerminalId]],
     ) -> usize {
         self.last.clear();
@@ -446,6 +470,7 @@ impl<'b> SensorPolicy<'b> {
             .prediction
             .clone()
             .unwrap_or_else(|| Prediction::of(&snapshot));
+        let handed_from = handed_from(self.system, self.bindings, &snapshot, component, command);
         let mut best: Option<(usize, f64, Prediction)> = None;
         for (i, terminals) in options.iter().enumerate() {
             let mut prediction = start.clone();
@@ -454,14 +479,15 @@ impl<'b> SensorPolicy<'b> {
                 &mut self.reach,
                 &snapshot,
                 &mut prediction,
+                &handed_from,
                 component,
                 terminals,
             );
             self.last.push(score);
-            // Strictly better only: a tie keeps the lower index.
+            // Better by more than a rounding only: a tie keeps the lower index.
             if best
                 .as_ref()
-                .is_none_or(|(_, cost, _)| score.cost_s < *cost)
+                .is_none_or(|(_, cost, _)| score.cost_s < *cost - TIE_S)
             {
                 best = Some((i, score.cost_s, prediction));
             }
@@ -479,16 +505,69 @@ impl<'b> SensorPolicy<'b> {
 impl ChoicePolicy for SensorPolicy<'_> {
     fn choose(&mut self, choice: &Choice<'_>) -> usize {
         let options: Vec<&[TerminalId]> = choice.options().collect();
-        self.choose_among(choice.component(), &options)
+        let grammar = choice.grammar();
+        let command = choice.command().map(|c| grammar.nonterminal_name(c));
+        let qualified = match (choice.component(), command) {
+            (Some(component), Some(command)) => {
+                let own = format!("{}.{command}", self.system.component(component).name());
+                // A component's own command goes by its qualified name, a shared one by its own.
+                Some(if self.system.targets(&own).is_some() {
+                    own
+                } else {
+                    command.to_string()
+                })
+            }
+            _ => None,
+        };
+        self.choose_among(choice.component(), qualified.as_deref(), &options)
     }
 }
 
+/// Where each limb comes from when `command` is a shared one that reached other components
+/// before `component`: the grab point of each limb's grab on those components' controls
+/// (the hand-over to the lever comes back from the lever's knob). `None` for every other limb.
+fn handed_from(
+    system: &System,
+    bindings: &BindingSet,
+    snapshot: &PlantSnapshot,
+    component: ComponentId,
+    command: Option<&str>,
+) -> [Option<Vec3>; 4] {
+    let mut from = [None; 4];
+    let Some(targets) = command.and_then(|c| system.targets(c)) else {
+        return from;
+    };
+    let Some(ours) = targets.iter().position(|t| t.component == component) else {
+        return from;
+    };
+    for before in &targets[..ours] {
+        for terminal in system
+            .terminals()
+            .filter(|t| t.component == before.component)
+        {
+            let binding = bindings.get(terminal);
+            if let Act::By {
+                limb,
+                action: Action::Grab(grip),
+            } = &binding.act
+            {
+                if let Some(site) = snapshot.site(binding.control, &grip.point) {
+                    from[limb.index()] = Some(site.position);
+                }
+            }
+        }
+    }
+    from
+}
+
 /// Plays an option's terminals on `prediction` and scores them.
+#[allow(clippy::too_many_arguments)]
 fn score_option(
     bindings: &BindingSet,
     reach: &mut ArmReach,
     snapshot: &PlantSnapshot,
     prediction: &mut Prediction,
+    handed_from: &[Option<Vec3>; 4],
     component: ComponentId,
     terminals: &[TerminalId],
 ) -> OptionScore {
@@ -522,9 +601,21 @@ fn score_option(
                 let Some(site) = snapshot.site(binding.control, &grip.point) else {
                     continue;
                 };
-                let distance = prediction.position[i].distance(site.position);
-                travel_m += distance;
-                travel_s += distance / speed;
+                // A limb predicted on this very control grabs it again without a release in
+                // the option: terminals the policy was not asked about (a hand-over to another
+                // control) moved it. It comes from the control the shared command handed it
+                // to, if there is one; if not, from where is not known and the travel is not
+                // counted.
+                let from = if prediction.holding[i] == Some(binding.control) {
+                    handed_from[i]
+                } else {
+                    Some(prediction.position[i])
+                };
+                if let Some(from) = from {
+                    let distance = from.distance(site.position);
+                    travel_m += distance;
+                    travel_s += distance / speed;
+                }
                 if let Some((from, release_s)) = released[i].take() {
                     if from == binding.control {
                         regrabs += 1;

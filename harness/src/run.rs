@@ -356,7 +356,9 @@ pub fn run(
     let policy: Box<dyn ChoicePolicy + '_> = match policy_kind {
         PolicyKind::First => Box::new(FirstPolicy),
         PolicyKind::Random => Box::new(RandomPolicy::new(scenario.seed)),
-        PolicyKind::Sensor => Box::new(SensorPolicy::new(bindings, reach, snapshot.clone())),
+        PolicyKind::Sensor => {
+            Box::new(SensorPolicy::new(system, bindings, reach, snapshot.clone()))
+        }
     };
     let mut generator = SystemGenerator::new(system, Config::default(), policy)
         .map_err(|e| RunFailure::Start(RunError(e.to_string())))?;

@@ -67,8 +67,13 @@ fn choose_left(
 ) -> (usize, Vec<OptionScore>) {
     let l1 = terminal(scenario, "wheel.PL1");
     let l2 = terminal(scenario, "wheel.PL2");
-    let mut policy = SensorPolicy::new(&scenario.bindings, reach, Rc::new(RefCell::new(snapshot)));
-    let chosen = policy.choose_among(Some(l1.component), &[&[l1.terminal], &[l2.terminal]]);
+    let mut policy = SensorPolicy::new(
+        &scenario.system,
+        &scenario.bindings,
+        reach,
+        Rc::new(RefCell::new(snapshot)),
+    );
+    let chosen = policy.choose_among(Some(l1.component), None, &[&[l1.terminal], &[l2.terminal]]);
     (chosen, policy.last_scores().to_vec())
 }
 
@@ -193,9 +198,15 @@ fn a_release_and_grab_of_the_same_point_costs_a_regrab() {
     };
     let pl1 = terminal(&scenario, "wheel.PL1");
     let lr = terminal(&scenario, "wheel.LR");
-    let mut policy = SensorPolicy::new(&scenario.bindings, reach, Rc::new(RefCell::new(snapshot)));
+    let mut policy = SensorPolicy::new(
+        &scenario.system,
+        &scenario.bindings,
+        reach,
+        Rc::new(RefCell::new(snapshot)),
+    );
     let chosen = policy.choose_among(
         Some(pl1.component),
+        None,
         &[&[lr.terminal, pl1.terminal], &[pl1.terminal]],
     );
     let scores = policy.last_scores();
@@ -224,13 +235,18 @@ fn the_same_snapshot_gives_the_same_choice_and_scores() {
     let mut answers = Vec::new();
     for _ in 0..2 {
         let shared = Rc::new(RefCell::new(snapshot.clone()));
-        let mut policy = SensorPolicy::new(&scenario.bindings, reach.clone(), shared.clone());
+        let mut policy = SensorPolicy::new(
+            &scenario.system,
+            &scenario.bindings,
+            reach.clone(),
+            shared.clone(),
+        );
         for _ in 0..3 {
             // Refreshed to the same state (a new generation) every time.
             let mut again = snapshot.clone();
             again.generation = shared.borrow().generation + 1;
             *shared.borrow_mut() = again;
-            let chosen = policy.choose_among(Some(l1.component), &options);
+            let chosen = policy.choose_among(Some(l1.component), None, &options);
             let bits: Vec<u64> = policy
                 .last_scores()
                 .iter()
@@ -329,4 +345,35 @@ fn the_arms_are_mirror_images_on_a_symmetric_cockpit() {
             "{angle}°: {left} against {right}"
         );
     }
+}
+
+#[test]
+fn a_hand_handed_back_by_a_shared_command_comes_from_the_other_control() {
+    // The right hand on the wheel at R1 as far as the snapshot knows; `StopWorkWithLever`
+    // reaches the lever first (its release), then the wheel (the grab back): the hand comes
+    // from the lever's knob. Without the shared command, where it comes from is not known.
+    let (scenario, mut snapshot, reach) = setup();
+    let r1 = snapshot.site(Control::Wheel, "R1").expect("R1").position;
+    let r2 = snapshot.site(Control::Wheel, "R2").expect("R2").position;
+    let knob = snapshot
+        .site(Control::GearLever, "knob")
+        .expect("knob")
+        .position;
+    snapshot.limbs[Limb::RightHand.index()] = r1;
+    snapshot.grasps[Limb::RightHand.index()] = Grasp::Holding {
+        control: Control::Wheel,
+        point: "R1".into(),
+        rim_offset_rad: Some((-90f64).to_radians()),
+    };
+    let [pr1, pr2, brk] = ["wheel.PR1", "wheel.PR2", "wheel.BRK"].map(|n| terminal(&scenario, n));
+    let options: [&[_]; 2] = [&[pr1.terminal, brk.terminal], &[pr2.terminal, brk.terminal]];
+    let shared = Rc::new(RefCell::new(snapshot));
+    let mut policy = SensorPolicy::new(&scenario.system, &scenario.bindings, reach, shared);
+    policy.choose_among(Some(pr1.component), Some("StopWorkWithLever"), &options);
+    let handed: Vec<f64> = policy.last_scores().iter().map(|s| s.travel_m).collect();
+    assert!((handed[0] - knob.distance(r1)).abs() < 1e-12, "{handed:?}");
+    assert!((handed[1] - knob.distance(r2)).abs() < 1e-12, "{handed:?}");
+    policy.choose_among(Some(pr1.component), Some("wheel.Break"), &options);
+    let unknown: Vec<f64> = policy.last_scores().iter().map(|s| s.travel_m).collect();
+    assert_eq!(unknown, [0.0, 0.0]);
 }
