@@ -15,6 +15,7 @@ use chauffeur_harness::policy::{ArmReach, PlantSnapshot, SensorPolicy};
 use chauffeur_harness::run::RunFailure;
 use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
 use chauffeur_harness::{load_scenario, run, PolicyKind, RunOptions, Scenario};
+use chauffeur_interpreter::action::Control;
 use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant};
 use chauffeur_physics::disturbance::load_disturbance;
 use std::cell::RefCell;
@@ -264,6 +265,32 @@ fn time_a_choice(root: &Path) -> Result<(), String> {
     }
     let warm_us = warm.elapsed().as_secs_f64() * 1e6 / n as f64;
     println!();
+    // Where the hands come back to the wheel from after a hand-over, the controls at rest.
+    let snap = snapshot.borrow();
+    for (control, point, back) in [
+        (Control::GearLever, "knob", ["R1", "R2"]),
+        (Control::Handbrake, "grip", ["R1", "R2"]),
+        (Control::Stalk, "tip", ["L1", "L2"]),
+    ] {
+        let from = snap
+            .site(control, point)
+            .ok_or_else(|| format!("no {point}"))?
+            .position;
+        let to: Vec<String> = back
+            .iter()
+            .map(|p| {
+                snap.site(Control::Wheel, p)
+                    .map(|site| format!("{p} {:.3} m", from.distance(site.position)))
+                    .unwrap_or_default()
+            })
+            .collect();
+        println!(
+            "back to the wheel from the {} {point}: {}",
+            control.as_str(),
+            to.join(", ")
+        );
+    }
+    drop(snap);
     println!(
         "StartOff's wheel choice (4 options): option {chosen} chosen; first call {cold_us:.0} µs ({solves} IK solves), then {warm_us:.2} µs a choice with a snapshot refresh (mean of {n}, cached)"
     );

@@ -84,7 +84,7 @@ fn the_seated_rim_points_are_reachable_and_a_point_2_m_ahead_is_not() {
         let point = scenario.geometry.rim_point(angle.to_radians());
         match reach.reach(hand, point) {
             Some(Reach::Reachable { margin_rad }) => {
-                assert!(margin_rad >= 0.0 && margin_rad < 3.0, "{margin_rad}")
+                assert!((0.0..3.0).contains(&margin_rad), "{margin_rad}")
             }
             other => panic!("{hand:?} at {angle}°: {other:?}"),
         }
