@@ -180,7 +180,8 @@ pub struct EndLine {
 }
 
 /// The last line: the run in figures. Figures the kinematic plant cannot give (squeeze
-/// forces, joint margins, an RMS tracking error) are not in it.
+/// forces, an RMS tracking error) are not in it; the joint margin is REEM-C's arm IK's at the
+/// points where the plant's hands took hold.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
     /// The scenario file, as given.
@@ -241,7 +242,8 @@ pub struct Summary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub controller_cycle_max_us: Option<f64>,
     /// The smallest joint-limit margin of REEM-C's arm IK at the points where the hands took
-    /// hold, rad ([`crate::policy::GraspMargins`]); `null` if no hand took hold.
+    /// hold, rad ([`crate::policy::GraspMargins`]); `null` if no hand took hold or the
+    /// cockpit names no robot.
     pub min_joint_margin_rad: Option<f64>,
 }
 
@@ -342,23 +344,29 @@ pub fn run(
         plant.as_ref(),
     )
     .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
-    // The arms' IK, for the sensor policy and the grasps' margins; what the policy reads of
-    // the plant, refreshed before every reaction.
+    // The arms' IK, for the sensor policy (which needs it) and the grasps' margins (absent
+    // without it); what the policy reads of the plant, refreshed before every reaction.
     let reach = ArmReach::new(
         &scenario.cockpit,
         &scenario.cockpit_path,
         &scenario.geometry,
-    )
-    .map_err(|e| RunFailure::Start(RunError(format!("the robot's arms: {e}"))))?;
-    let mut margins = GraspMargins::new(reach.clone());
+    );
+    let mut margins = reach.as_ref().ok().cloned().map(GraspMargins::new);
     let snapshot: SharedSnapshot =
         Rc::new(RefCell::new(PlantSnapshot::of(plant.as_ref(), bindings)));
     let policy: Box<dyn ChoicePolicy + '_> = match policy_kind {
         PolicyKind::First => Box::new(FirstPolicy),
         PolicyKind::Random => Box::new(RandomPolicy::new(scenario.seed)),
-        PolicyKind::Sensor => {
-            Box::new(SensorPolicy::new(system, bindings, reach, snapshot.clone()))
-        }
+        PolicyKind::Sensor => Box::new(SensorPolicy::new(
+            system,
+            bindings,
+            reach.map_err(|e| {
+                RunFailure::Start(RunError(format!(
+                    "the sensor policy needs the robot's arms: {e}"
+                )))
+            })?,
+            snapshot.clone(),
+        )),
     };
     let mut generator = SystemGenerator::new(system, Config::default(), policy)
         .map_err(|e| RunFailure::Start(RunError(e.to_string())))?;
@@ -523,7 +531,9 @@ pub fn run(
             break RunEnd::Timeout;
         }
         let progress_made = executor.step(plant.as_mut());
-        margins.observe(plant.as_ref());
+        if let Some(margins) = &mut margins {
+            margins.observe(plant.as_ref());
+        }
         match progress_made {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
@@ -637,7 +647,10 @@ pub fn run(
         max_grip_force_n: micro(turns.max_grip_force_n),
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
-        min_joint_margin_rad: margins.min_margin_rad().map(micro),
+        min_joint_margin_rad: margins
+            .as_ref()
+            .and_then(GraspMargins::min_margin_rad)
+            .map(micro),
     };
     progress(&format!(
         "chauffeur run: {:9.3} s  {}{}",

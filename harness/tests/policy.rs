@@ -377,3 +377,50 @@ fn a_hand_handed_back_by_a_shared_command_comes_from_the_other_control() {
     let unknown: Vec<f64> = policy.last_scores().iter().map(|s| s.travel_m).collect();
     assert_eq!(unknown, [0.0, 0.0]);
 }
+
+#[test]
+fn without_a_robot_the_margin_is_null_and_the_sensor_policy_refuses_to_start() {
+    let dir = std::env::temp_dir().join(format!("chauffeur-policy-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let cockpit = std::fs::read_to_string(root().join("scenarios/cockpit/compact_car.toml"))
+        .expect("the bundled cockpit");
+    let without: String = cockpit
+        .lines()
+        .filter(|line| !line.starts_with("robot ="))
+        .map(|line| format!("{line}\n"))
+        .collect();
+    assert_ne!(without.len(), cockpit.len(), "the cockpit names a robot");
+    std::fs::write(dir.join("no_robot.toml"), without).expect("written");
+    let system = root().join("scenarios/systems/cockpit.toml");
+    let text = format!(
+        "cockpit = \"no_robot.toml\"\nsystem = {:?}\nseed = 1\npolicy = \"first\"\ntiming = \"async\"\nplant = \"kinematic\"\nstop_after_s = 60.0\n[[command]]\nname = \"StartOff\"\n",
+        system.display().to_string()
+    );
+    let scenario = match parse_scenario(&dir.join("s.toml"), &text) {
+        Ok(scenario) => scenario,
+        Err(errors) => panic!("{}", errors[0].1.message()),
+    };
+    let mut out = Vec::new();
+    let quiet = RunOptions {
+        wall_time: false,
+        ..RunOptions::default()
+    };
+    let outcome = run(&scenario, &quiet, &mut out, &mut |_| {}).expect("first runs");
+    assert!(outcome.summary.success);
+    assert_eq!(outcome.summary.min_joint_margin_rad, None);
+    assert!(String::from_utf8_lossy(&out).contains("\"min_joint_margin_rad\":null"));
+    let sensor = RunOptions {
+        policy: Some(PolicyKind::Sensor),
+        ..quiet
+    };
+    match run(&scenario, &sensor, &mut Vec::new(), &mut |_| {}) {
+        Err(chauffeur_harness::run::RunFailure::Start(e)) => assert!(
+            e.to_string()
+                .starts_with("the sensor policy needs the robot's arms: the cockpit `"),
+            "{e}"
+        ),
+        Err(_) => panic!("an output error"),
+        Ok(outcome) => panic!("ran: {:?}", outcome.summary),
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
