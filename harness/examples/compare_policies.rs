@@ -252,11 +252,14 @@ fn time_a_choice(root: &Path) -> Result<(), String> {
         &scenario.geometry,
     )?;
     let snapshot = Rc::new(RefCell::new(PlantSnapshot::of(&plant, bindings)));
+    let built = Instant::now();
     let mut policy = SensorPolicy::new(&scenario.system, bindings, reach, snapshot.clone());
+    let built_us = built.elapsed().as_secs_f64() * 1e6;
+    let prewarmed = policy.reach().solves();
     let cold = Instant::now();
     let chosen = policy.choose_among(Some(l1.component), None, &options);
     let cold_us = cold.elapsed().as_secs_f64() * 1e6;
-    let solves = policy.reach().solves();
+    let solves = policy.reach().solves() - prewarmed;
     let n = 10_000;
     let warm = Instant::now();
     for _ in 0..n {
@@ -292,7 +295,7 @@ fn time_a_choice(root: &Path) -> Result<(), String> {
     }
     drop(snap);
     println!(
-        "StartOff's wheel choice (4 options): option {chosen} chosen; first call {cold_us:.0} µs ({solves} IK solves), then {warm_us:.2} µs a choice with a snapshot refresh (mean of {n}, cached)"
+        "the policy made in {built_us:.0} µs ({prewarmed} IK solves: every grab point for both hands); StartOff's wheel choice (4 options): option {chosen} chosen; first call {cold_us:.1} µs ({solves} IK solves more), then {warm_us:.2} µs a choice with a snapshot refresh (mean of {n}, cached)"
     );
     for (i, score) in policy.last_scores().iter().enumerate() {
         println!(

@@ -426,6 +426,17 @@ impl<'b> SensorPolicy<'b> {
         reach: ArmReach,
         snapshot: SharedSnapshot,
     ) -> Self {
+        let mut reach = reach;
+        // Every grab point a hand can work where it is now, for both hands, solved before the
+        // run's first choice rather than in it (the wheel's points do not move; the others'
+        // may).
+        for (control, _, site) in &snapshot.borrow().sites {
+            for hand in [Limb::LeftHand, Limb::RightHand] {
+                if hand.can_work(*control) {
+                    reach.reach(hand, site.position);
+                }
+            }
+        }
         SensorPolicy {
             system,
             bindings,
@@ -671,14 +682,28 @@ fn score_option(
 }
 
 /// The joint-limit margins of the grasps a run actually makes: every time a hand takes hold,
-/// its arm's IK at the point where the plant senses its grasping frame.
+/// where the plant senses its grasping frame is noted (cheap, every control period); the arm's
+/// IK at those points is solved when the figures are asked for, after the run, so that it
+/// costs the controller cycle nothing.
 #[derive(Clone, Debug)]
 pub struct GraspMargins {
     reach: ArmReach,
     /// Whether each hand held something at the last look.
     held: [bool; 2],
-    min_margin_rad: Option<f64>,
-    unreachable: usize,
+    /// Every grasp taken: the hand and where its grasping frame was.
+    grasps: Vec<(Limb, Vec3)>,
+}
+
+/// What [`GraspMargins`] found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraspFigures {
+    /// Grasps taken.
+    pub grasps: usize,
+    /// The smallest margin of any reachable one, rad; `None` if there was none.
+    pub min_margin_rad: Option<f64>,
+    /// Grasps at points the arm's IK does not reach (the kinematic plant's hands are not
+    /// REEM-C's arms).
+    pub unreachable: usize,
 }
 
 impl GraspMargins {
@@ -687,38 +712,41 @@ impl GraspMargins {
         GraspMargins {
             reach,
             held: [false; 2],
-            min_margin_rad: None,
-            unreachable: 0,
+            grasps: Vec::new(),
         }
     }
 
-    /// Looks at the hands: a grasp taken since the last look is solved.
+    /// Looks at the hands: a grasp taken since the last look is noted.
     pub fn observe(&mut self, plant: &dyn Plant) {
         for (arm, hand) in [Limb::LeftHand, Limb::RightHand].into_iter().enumerate() {
             let holds = plant.grasp(hand).control().is_some();
             if holds && !self.held[arm] {
-                match self.reach.reach(hand, plant.limb(hand).position) {
-                    Some(Reach::Reachable { margin_rad }) => {
-                        self.min_margin_rad = Some(
-                            self.min_margin_rad
-                                .map_or(margin_rad, |m| m.min(margin_rad)),
-                        );
-                    }
-                    Some(Reach::Unreachable { .. }) => self.unreachable += 1,
-                    None => {}
-                }
+                self.grasps.push((hand, plant.limb(hand).position));
             }
             self.held[arm] = holds;
         }
     }
 
-    /// The smallest margin of any grasp seen, rad; `None` before the first (reachable) one.
-    pub fn min_margin_rad(&self) -> Option<f64> {
-        self.min_margin_rad
-    }
-
-    /// Grasps seen at points the arm's IK does not reach (the plant is not REEM-C-limited).
-    pub fn unreachable(&self) -> usize {
-        self.unreachable
+    /// The grasps' margins, solved now.
+    pub fn figures(&mut self) -> GraspFigures {
+        let mut figures = GraspFigures {
+            grasps: self.grasps.len(),
+            min_margin_rad: None,
+            unreachable: 0,
+        };
+        for &(hand, point) in &self.grasps {
+            match self.reach.reach(hand, point) {
+                Some(Reach::Reachable { margin_rad }) => {
+                    figures.min_margin_rad = Some(
+                        figures
+                            .min_margin_rad
+                            .map_or(margin_rad, |m| m.min(margin_rad)),
+                    );
+                }
+                Some(Reach::Unreachable { .. }) => figures.unreachable += 1,
+                None => {}
+            }
+        }
+        figures
     }
 }

@@ -648,8 +648,8 @@ pub fn run(
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
         min_joint_margin_rad: margins
-            .as_ref()
-            .and_then(GraspMargins::min_margin_rad)
+            .as_mut()
+            .and_then(|m| m.figures().min_margin_rad)
             .map(micro),
     };
     progress(&format!(
