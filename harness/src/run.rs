@@ -17,10 +17,12 @@
 //! `controller_cycle_p99_us`, `controller_cycle_max_us`), which [`RunOptions::wall_time`]
 //! leaves out.
 //!
-//! Not here: the physics plant, the sensor-aware policy, traces, the model's violations (the
-//! grammar's business, `chauffeur generate` prints them).
+//! Not here: the physics plant, the sensor-aware policy's scoring ([`crate::policy`]; the run
+//! only refreshes the snapshot it reads), traces, the model's violations (the grammar's
+//! business, `chauffeur generate` prints them).
 
 use crate::physics_plant::{PhysicsPlant, PhysicsPlantConfig};
+use crate::policy::{ArmReach, GraspMargins, PlantSnapshot, SensorPolicy, SharedSnapshot};
 use crate::scenario::{timing_name, PlantKind, PolicyKind, Scenario};
 use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
 use chauffeur_grammar::system::{SystemGenerator, SystemIgnore, SystemReaction};
@@ -32,7 +34,9 @@ use chauffeur_interpreter::CockpitModel;
 use chauffeur_physics::robot::load_kinematics;
 use chauffeur_physics::world::WorldConfig;
 use serde::Serialize;
+use std::cell::RefCell;
 use std::io::Write;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// What the command line may change in a scenario, and what the output holds.
@@ -179,14 +183,15 @@ pub struct EndLine {
 }
 
 /// The last line: the run in figures. Figures the kinematic plant cannot give (squeeze
-/// forces, joint margins, an RMS tracking error) are not in it.
+/// forces, an RMS tracking error) are not in it; the joint margin is REEM-C's arm IK's at the
+/// points where the plant's hands took hold.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Summary {
     /// The scenario file, as given.
     pub scenario: String,
     /// `kinematic`.
     pub plant: &'static str,
-    /// `first` or `random`.
+    /// `first`, `random` or `sensor`.
     pub policy: &'static str,
     /// `async` or `ticks`.
     pub timing: &'static str,
@@ -239,6 +244,10 @@ pub struct Summary {
     /// The longest control period's work, wall-clock µs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub controller_cycle_max_us: Option<f64>,
+    /// The smallest joint-limit margin of REEM-C's arm IK at the points where the hands took
+    /// hold, rad ([`crate::policy::GraspMargins`]); `null` if no hand took hold or the
+    /// cockpit names no robot.
+    pub min_joint_margin_rad: Option<f64>,
 }
 
 /// An accepted command whose line is not written yet.
@@ -372,9 +381,29 @@ pub fn run(
         plant.as_ref(),
     )
     .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
-    let policy: Box<dyn ChoicePolicy> = match policy_kind {
+    // The arms' IK, for the sensor policy (which needs it) and the grasps' margins (absent
+    // without it); what the policy reads of the plant, refreshed before every reaction.
+    let reach = ArmReach::new(
+        &scenario.cockpit,
+        &scenario.cockpit_path,
+        &scenario.geometry,
+    );
+    let mut margins = reach.as_ref().ok().cloned().map(GraspMargins::new);
+    let snapshot: SharedSnapshot =
+        Rc::new(RefCell::new(PlantSnapshot::of(plant.as_ref(), bindings)));
+    let policy: Box<dyn ChoicePolicy + '_> = match policy_kind {
         PolicyKind::First => Box::new(FirstPolicy),
         PolicyKind::Random => Box::new(RandomPolicy::new(scenario.seed)),
+        PolicyKind::Sensor => Box::new(SensorPolicy::new(
+            system,
+            bindings,
+            reach.map_err(|e| {
+                RunFailure::Start(RunError(format!(
+                    "the sensor policy needs the robot's arms: {e}"
+                )))
+            })?,
+            snapshot.clone(),
+        )),
     };
     let mut generator = SystemGenerator::new(system, Config::default(), policy)
         .map_err(|e| RunFailure::Start(RunError(e.to_string())))?;
@@ -430,6 +459,7 @@ pub fn run(
                 break;
             }
             next += 1;
+            snapshot.borrow_mut().refresh(plant.as_ref(), bindings);
             let reaction = match generator.react(&command.name) {
                 Ok(reaction) => reaction,
                 Err(e) => {
@@ -513,6 +543,7 @@ pub fn run(
             && previous_task.is_none_or(|task| executor.task_finished(task))
         {
             finished_input = true;
+            snapshot.borrow_mut().refresh(plant.as_ref(), bindings);
             let ending = generator.finish().map_err(|e| {
                 RunFailure::Start(RunError(format!("at end of input at {now:.3} s: {e}")))
             })?;
@@ -536,7 +567,11 @@ pub fn run(
         if now + ARRIVAL_EPSILON_S >= scenario.stop_after_s {
             break RunEnd::Timeout;
         }
-        match executor.step(plant.as_mut()) {
+        let progress_made = executor.step(plant.as_mut());
+        if let Some(margins) = &mut margins {
+            margins.observe(plant.as_ref());
+        }
+        match progress_made {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
             // Everything has arrived and finished: what is left is writing it.
@@ -649,6 +684,10 @@ pub fn run(
         max_grip_force_n: micro(turns.max_grip_force_n),
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
+        min_joint_margin_rad: margins
+            .as_mut()
+            .and_then(|m| m.figures().min_margin_rad)
+            .map(micro),
     };
     progress(&format!(
         "chauffeur run: {:9.3} s  {}{}",
