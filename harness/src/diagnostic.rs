@@ -3,6 +3,9 @@
 //! [`chauffeur_diagnostics::Code`]; none is a grammar (`G…`) or physics (`P…`) code (a test
 //! checks it).
 //!
+//! `H004` (a value planned but not built: the sensor policy, the physics plant) is retired:
+//! both exist, and the code is not reused.
+//!
 //! This module only names the codes; the checks that raise them live in
 //! [`crate::scenario`].
 
@@ -11,7 +14,6 @@ chauffeur_diagnostics::code_table! {
     ScenarioShape = "H001", Error, "The scenario is not valid TOML of the expected shape: a missing or unknown field, a value of the wrong type, or both `stream` and `[[command]]` (or neither).";
     ScenarioOutOfRange = "H002", Error, "A number is not finite or is outside its accepted range (`seed`, `stop_after_s`, `at_s`), or the `at_s` of the commands decrease.";
     ScenarioUnknownValue = "H003", Error, "A `policy`, `timing` or `plant` that is not one of the accepted words.";
-    ScenarioNotYet = "H004", Error, "A value that is planned but not built yet (`policy = \"sensor\"`, `plant = \"physics\"`).";
     ScenarioSystem = "H005", Error, "The system the scenario names has no bindings (a run needs to know what its terminals do).";
     PlantCannotTake = "H006", Error, "The plant cannot take the cockpit as it is (the kinematic plant has one arm for the three pedals).";
     UnknownCommand = "H010", Error, "A command (in `[[command]]` or in the stream) that the system does not have.";

@@ -61,6 +61,9 @@ pub const FOOT_LIMITS: LimbLimits = LimbLimits {
 /// each control period, and the largest bias, rad (5°).
 const WHEEL_INTEGRAL: f64 = 0.1;
 const WHEEL_BIAS_MAX_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// How little the hands' implied wheel angle may move in a period for them to count as
+/// holding it still, rad (0.05°, 5°/s).
+const WHEEL_STILL_RAD: f64 = 0.05 * std::f64::consts::PI / 180.0;
 
 /// How much of a held mechanism's shortfall from its reference is added to its hand's bias
 /// each control period.
@@ -134,6 +137,10 @@ pub struct PhysicsPlant {
     /// How far along the rim past their commanded points the hands on the wheel are sent, rad
     /// (see [`PhysicsPlant::update_wheel_bias`]).
     wheel_bias_rad: f64,
+    /// The largest squeeze between the hands over the last advance, N.
+    advance_squeeze_n: Option<f64>,
+    /// The wheel angle the hands' points implied at the last period, rad.
+    implied_wheel_rad: Option<f64>,
     figures: PhysicsFigures,
 }
 
@@ -214,6 +221,8 @@ impl PhysicsPlant {
             }),
             broken: None,
             wheel_bias_rad: 0.0,
+            advance_squeeze_n: None,
+            implied_wheel_rad: None,
             figures: PhysicsFigures::default(),
         };
         for limb in Limb::ALL {
@@ -365,11 +374,21 @@ impl PhysicsPlant {
             .collect();
         if implied.is_empty() {
             self.wheel_bias_rad = 0.0;
+            self.implied_wheel_rad = None;
             return;
         }
         let mean = implied.iter().sum::<f64>() / implied.len() as f64;
-        self.wheel_bias_rad = (self.wheel_bias_rad + WHEEL_INTEGRAL * (mean - measured))
-            .clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
+        // Only while the hands mean to hold the wheel still (their points moved less than
+        // WHEEL_STILL_RAD since the last period): integrated during a fast turn, the bias
+        // winds up and overshoots its end (measured: a 45° turn in 0.5 s, RMS 0.89° → 1.11°).
+        let still = self
+            .implied_wheel_rad
+            .is_some_and(|last| (mean - last).abs() < WHEEL_STILL_RAD);
+        if still {
+            self.wheel_bias_rad = (self.wheel_bias_rad + WHEEL_INTEGRAL * (mean - measured))
+                .clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
+        }
+        self.implied_wheel_rad = Some(mean);
     }
 
     /// Takes the grasps asked for whose limb has come within the capture tolerance.
@@ -478,6 +497,10 @@ impl Plant for PhysicsPlant {
                 None => 0.0,
             }
         }
+    }
+
+    fn squeeze_force_n(&self) -> Option<f64> {
+        self.advance_squeeze_n
     }
 
     fn controls(&self) -> ControlReading {
@@ -594,6 +617,7 @@ impl Plant for PhysicsPlant {
             events.push(PlantEvent::Instability { what: what.clone() });
             return events;
         }
+        self.advance_squeeze_n = None;
         self.send_commands();
         self.world.control_hands(dt_s);
         self.world.control_feet(dt_s);
@@ -635,6 +659,10 @@ impl Plant for PhysicsPlant {
                     }
                     if let Some(squeeze) = self.world.squeeze_force_n() {
                         self.figures.max_squeeze_n = self.figures.max_squeeze_n.max(squeeze);
+                        self.advance_squeeze_n = Some(
+                            self.advance_squeeze_n
+                                .map_or(squeeze, |m: f64| m.max(squeeze)),
+                        );
                     }
                     self.figures.steps += 1;
                 }

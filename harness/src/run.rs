@@ -231,12 +231,20 @@ pub struct Summary {
     pub group_turns: usize,
     /// The largest difference between a turn's reference and the sensed wheel, degrees.
     pub wheel_max_tracking_error_deg: f64,
+    /// The root mean square of that difference over every control period of every turn,
+    /// degrees.
+    pub wheel_rms_error_deg: f64,
     /// The largest difference between two hands' arc progress in a group, degrees.
     pub max_arc_progress_difference_deg: f64,
     /// The largest slip of a hand along the rim, degrees.
     pub max_rim_slip_deg: f64,
     /// The largest force a grip carried in a turn, N (the kinematic plant's virtual spring).
     pub max_grip_force_n: f64,
+    /// The largest squeeze between two hands on the rim in a turn, N; `null` on the kinematic
+    /// plant, which has no forces.
+    pub max_squeeze_force_n: Option<f64>,
+    /// Grasps that slipped (each corrected by a regrab, or a fault).
+    pub slips: usize,
     /// The 99th percentile of one control period's work (reactions, scheduling, the
     /// executor's step, the kinematic plant's advance included), wall-clock µs.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -679,9 +687,16 @@ pub fn run(
         turns: turns.n_turns,
         group_turns: turns.n_group_turns,
         wheel_max_tracking_error_deg: micro(turns.max_tracking_error_deg),
+        wheel_rms_error_deg: micro(turns.rms_tracking_error_deg),
         max_arc_progress_difference_deg: micro(turns.max_arc_progress_difference_deg),
         max_rim_slip_deg: micro(turns.max_rim_slip_deg),
         max_grip_force_n: micro(turns.max_grip_force_n),
+        max_squeeze_force_n: turns.max_squeeze_force_n.map(micro),
+        slips: report.n_regrabs
+            + faults
+                .iter()
+                .filter(|f| matches!(f.kind, FaultKind::Slip { .. }))
+                .count(),
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
         min_joint_margin_rad: margins

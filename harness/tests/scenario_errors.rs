@@ -172,8 +172,8 @@ fn hostile_scenarios_get_their_exact_header() {
         ),
         (
             "plant",
-            "plant = \"physics\"".into(),
-            "s.toml:6:9: error: the physics plant is not built yet; use plant = \"kinematic\" [H004]".into(),
+            "plant = \"rapier\"".into(),
+            "s.toml:6:9: error: `plant` is \"rapier\", expected \"kinematic\" or \"physics\" [H003]".into(),
         ),
         (
             "plant",

@@ -173,6 +173,9 @@ pub struct TurnFigures {
     pub max_rim_slip_deg: f64,
     /// The largest force a grip carried in any turn, N.
     pub max_grip_force_n: f64,
+    /// The largest squeeze between two hands in any group's turn, N (`None` on a plant without
+    /// forces).
+    pub max_squeeze_force_n: Option<f64>,
 }
 
 impl TurnFigures {
@@ -197,6 +200,12 @@ impl TurnFigures {
         self.tracking_samples = total;
         self.max_rim_slip_deg = self.max_rim_slip_deg.max(turn.max_rim_slip_deg());
         self.max_grip_force_n = self.max_grip_force_n.max(turn.max_grip_force_n());
+        if let Some(squeeze) = turn.max_squeeze_n() {
+            self.max_squeeze_force_n = Some(
+                self.max_squeeze_force_n
+                    .map_or(squeeze, |m: f64| m.max(squeeze)),
+            );
+        }
     }
 }
 

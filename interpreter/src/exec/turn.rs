@@ -64,6 +64,8 @@ pub struct Turn {
     /// The sum of the squared tracking errors over the periods sampled, rad², and how many.
     tracking_sum_sq_rad2: f64,
     tracking_samples: usize,
+    /// The largest squeeze between the hands the plant reported while turning, N.
+    max_squeeze_n: Option<f64>,
     max_rim_slip_rad: f64,
     max_grip_force_n: f64,
 }
@@ -143,6 +145,7 @@ impl Turn {
             max_tracking_error_rad: 0.0,
             tracking_sum_sq_rad2: 0.0,
             tracking_samples: 0,
+            max_squeeze_n: None,
             max_rim_slip_rad: 0.0,
             max_grip_force_n: 0.0,
         })
@@ -168,6 +171,12 @@ impl Turn {
     /// degrees.
     pub fn max_tracking_error_deg(&self) -> f64 {
         self.max_tracking_error_rad.to_degrees()
+    }
+
+    /// The largest squeeze between the hands while turning, N (`None` on a plant without
+    /// forces, or with one hand).
+    pub fn max_squeeze_n(&self) -> Option<f64> {
+        self.max_squeeze_n
     }
 
     /// The tracking errors sampled (one a control period while turning): their sum of squares,
@@ -271,6 +280,9 @@ impl Turn {
         self.max_tracking_error_rad = self.max_tracking_error_rad.max(error);
         self.tracking_sum_sq_rad2 += error * error;
         self.tracking_samples += 1;
+        if let Some(squeeze) = plant.squeeze_force_n() {
+            self.max_squeeze_n = Some(self.max_squeeze_n.map_or(squeeze, |m| m.max(squeeze)));
+        }
         wheel
     }
 

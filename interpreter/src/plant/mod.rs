@@ -247,6 +247,13 @@ pub trait Plant {
     /// The force a limb exerts on what it holds (a grip's pull, a foot's push), N.
     fn contact_force_n(&self, limb: Limb) -> f64;
 
+    /// The internal force between two hands holding the rim, N, the largest over the last
+    /// advance (the force that turns no wheel and only squeezes or pulls it); `None` unless
+    /// two hands held the rim, or on a plant without forces.
+    fn squeeze_force_n(&self) -> Option<f64> {
+        None
+    }
+
     /// Every control's position.
     fn controls(&self) -> ControlReading;
 
