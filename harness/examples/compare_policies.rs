@@ -3,18 +3,20 @@
 //! README's), then how long one sensor choice takes.
 //!
 //! ```text
-//! cargo run --release -p chauffeur-harness --example compare_policies [SEEDS]
+//! cargo run --release -p chauffeur-harness --example compare_policies [SEEDS] [kinematic|physics]
 //! ```
 //!
-//! `SEEDS` (default 20): seeds 1..=SEEDS. The kinematic plant has no car body, so the road is
-//! checked but not applied; the table shows what that does to the figures.
+//! `SEEDS` (default 20): seeds 1..=SEEDS. The plant (default `kinematic`): the kinematic plant
+//! has no car body, so the road is checked but not applied; the physics plant applies it (and
+//! runs in the compact car with the assisted handbrake, which REEM-C's arm can hold).
 
 use chauffeur_grammar::generator::{Choice, ChoicePolicy, Config};
 use chauffeur_grammar::system::{SystemGenerator, SystemTerminal};
 use chauffeur_harness::policy::{ArmReach, PlantSnapshot, SensorPolicy};
 use chauffeur_harness::run::RunFailure;
 use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
-use chauffeur_harness::{load_scenario, run, PolicyKind, RunOptions, Scenario};
+use chauffeur_harness::{load_scenario, run, PlantKind, PolicyKind, RunOptions, Scenario};
+use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_interpreter::action::Control;
 use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant};
 use chauffeur_physics::disturbance::load_disturbance;
@@ -28,7 +30,13 @@ const SCENARIOS: [&str; 4] = ["start_off", "lane_change", "parking", "emergency_
 const POLICIES: [PolicyKind; 3] = [PolicyKind::First, PolicyKind::Random, PolicyKind::Sensor];
 
 /// One scenario on one road with one seed, ready to run.
-fn scenario(root: &Path, name: &str, seed: u64, road: Option<&Path>) -> Result<Scenario, String> {
+fn scenario(
+    root: &Path,
+    name: &str,
+    seed: u64,
+    road: Option<&Path>,
+    plant: PlantKind,
+) -> Result<Scenario, String> {
     let path = root.join(format!("scenarios/runs/{name}.toml"));
     let shown = |errors: Vec<(_, chauffeur_diagnostics::Diagnostic)>| {
         format!(
@@ -42,6 +50,12 @@ fn scenario(root: &Path, name: &str, seed: u64, road: Option<&Path>) -> Result<S
         .map_err(shown)?
         .with_seed(seed)
         .map_err(shown)?;
+    if plant == PlantKind::Physics {
+        let cockpit = root.join("scenarios/cockpit/compact_car_assisted.toml");
+        scenario.cockpit = load_cockpit(&cockpit).map_err(|e| e.to_string())?;
+        scenario.cockpit_path = cockpit;
+        scenario.plant = PlantKind::Physics;
+    }
     scenario.disturbance = match road {
         None => None,
         Some(road) => Some(NamedDisturbance {
@@ -107,6 +121,15 @@ fn compare() -> Result<(), String> {
             }
         },
     };
+    let plant = match std::env::args().nth(2).as_deref() {
+        None | Some("kinematic") => PlantKind::Kinematic,
+        Some("physics") => PlantKind::Physics,
+        Some(other) => {
+            return Err(format!(
+                "the plant must be `kinematic` or `physics`, found `{other}`"
+            ))
+        }
+    };
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let class_c = root.join("scenarios/disturbances/road_class_c.toml");
     let wall = Instant::now();
@@ -117,7 +140,7 @@ fn compare() -> Result<(), String> {
         for (road_name, road) in [("calm", None), ("class C", Some(class_c.as_path()))] {
             let mut outcomes: Vec<Vec<Outcome>> = POLICIES.iter().map(|_| Vec::new()).collect();
             for seed in 1..=seeds {
-                let scenario = scenario(&root, name, seed, road)?;
+                let scenario = scenario(&root, name, seed, road, plant)?;
                 for (p, &policy) in POLICIES.iter().enumerate() {
                     outcomes[p].push(run_one(&scenario, policy)?);
                     runs += 1;
@@ -159,7 +182,7 @@ fn compare() -> Result<(), String> {
     );
     println!();
     for name in SCENARIOS {
-        census(&scenario(&root, name, 1, None)?)?;
+        census(&scenario(&root, name, 1, None, PlantKind::Kinematic)?)?;
     }
     time_a_choice(&root)
 }
@@ -222,7 +245,7 @@ fn census(scenario: &Scenario) -> Result<(), String> {
 /// How long the sensor policy takes for StartOff's choice of the wheel's two grab points
 /// (four options, each two grabs): the first time (the IK solved) and then (cached).
 fn time_a_choice(root: &Path) -> Result<(), String> {
-    let scenario = scenario(root, "start_off", 1, None)?;
+    let scenario = scenario(root, "start_off", 1, None, PlantKind::Kinematic)?;
     let bindings = &scenario.bindings;
     let plant = KinematicPlant::new(KinematicConfig {
         geometry: scenario.geometry.clone(),

@@ -78,19 +78,34 @@ fn start_off_runs_on_the_physics_plant_with_no_fault() {
 #[test]
 #[ignore = "eighty physics runs: run with --release -- --ignored"]
 fn every_bundled_scenario_runs_on_the_physics_plant_calm_and_on_a_class_c_road() {
+    let mut cases = Vec::new();
     for name in BUNDLED {
         for seed in 1..=5 {
             for road in [false, true] {
                 for timing in [Timing::Async, Timing::Ticks] {
-                    let summary = check(name, seed, road, timing);
-                    eprintln!(
-                        "{name} seed {seed} road {road} {timing:?}: {} s, regrabs {}",
-                        summary.sim_s, summary.regrabs
-                    );
+                    cases.push((*name, seed, road, timing));
                 }
             }
         }
     }
+    // On every core: each run is independent and deterministic.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&(name, seed, road, timing)) = cases.get(i) else {
+                    break;
+                };
+                let summary = check(name, seed, road, timing);
+                eprintln!(
+                    "{name} seed {seed} road {road} {timing:?}: {} s, regrabs {}, rms {}°, squeeze {:?} N",
+                    summary.sim_s, summary.regrabs, summary.wheel_rms_error_deg, summary.max_squeeze_force_n
+                );
+            });
+        }
+    });
 }
 
 proptest! {
