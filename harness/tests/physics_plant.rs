@@ -24,7 +24,9 @@ fn bindings() -> BindingSet {
 }
 
 fn plant(config: &PhysicsPlantConfig) -> PhysicsPlant {
-    let cockpit = load_cockpit(&root().join("scenarios/cockpit/compact_car.toml"))
+    // The compact car with the assisted handbrake, which REEM-C's arm can hold (the real
+    // lever's spring slips the grip with the button in: see the cockpit file).
+    let cockpit = load_cockpit(&root().join("scenarios/cockpit/compact_car_assisted.toml"))
         .expect("the bundled cockpit");
     let urdf = cockpit
         .robot_urdf
@@ -69,6 +71,77 @@ fn the_clutch_pressed_to_the_floor_ends_at_full_travel() {
     let travel = plant.controls().travel[2];
     assert!((travel - 1.0).abs() <= 0.03, "clutch travel {travel}");
     assert!(matches!(plant.grasp(Limb::LeftFoot), Grasp::Holding { .. }));
+}
+
+#[test]
+fn the_lever_to_first_from_neutral_engages_first_gear() {
+    let (plant, report) = run(
+        &[
+            "clutch.LFC",
+            "clutch.CDN",
+            "lever.PLV",
+            "lever.X12",
+            "lever.NF",
+        ],
+        None,
+        Timing::Async,
+    );
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert_eq!(
+        plant.controls().lever.gear,
+        chauffeur_interpreter::Gear::First
+    );
+    assert!(matches!(
+        plant.grasp(Limb::RightHand),
+        Grasp::Holding { .. }
+    ));
+}
+
+#[test]
+fn the_stalk_to_left_ends_in_its_left_detent() {
+    let (plant, report) = run(&["stalk.PST", "stalk.SL", "stalk.RST"], None, Timing::Ticks);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert_eq!(
+        plant.controls().stalk,
+        Some(chauffeur_interpreter::StalkPosition::Left)
+    );
+    assert_eq!(plant.grasp(Limb::LeftHand), Grasp::Free);
+}
+
+#[test]
+fn the_handbrake_released_ends_off_and_pulled_ends_on() {
+    let (plant, report) = run(
+        // The foot brake holds the car while the handbrake is off.
+        &[
+            "brake.RFB",
+            "brake.BP",
+            "handbrake.PHB",
+            "handbrake.HBB",
+            "handbrake.HBD",
+            "handbrake.RHB",
+        ],
+        None,
+        Timing::Ticks,
+    );
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let handbrake = plant.controls().handbrake;
+    assert!(!handbrake.on && !handbrake.button_pressed, "{handbrake:?}");
+    let (plant, report) = run(
+        &[
+            "brake.RFB",
+            "brake.BP",
+            "handbrake.PHB",
+            "handbrake.HBB",
+            "handbrake.HBD",
+            "handbrake.HBU",
+            "handbrake.RHB",
+        ],
+        None,
+        Timing::Ticks,
+    );
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let handbrake = plant.controls().handbrake;
+    assert!(handbrake.on && !handbrake.button_pressed, "{handbrake:?}");
 }
 
 /// One step left with both hands (the task `TurnLeft` means 15° left).
