@@ -161,6 +161,11 @@ enum Command {
         /// the summary, so that two runs print the same bytes.
         #[arg(long)]
         no_wall_time: bool,
+        /// Write the run's trace into this folder (created if missing, its files replaced):
+        /// commands.jsonl (the per-command lines), actions.jsonl (every action with its
+        /// model-against-plant comparison), signals.csv (100 Hz).
+        #[arg(long, value_name = "DIR")]
+        trace: Option<PathBuf>,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     ///
@@ -327,6 +332,7 @@ fn main() -> ExitCode {
             policy,
             timing,
             no_wall_time,
+            trace,
         } => run::run(
             &scenario,
             run::Flags {
@@ -340,6 +346,7 @@ fn main() -> ExitCode {
                     TimingArg::Ticks => chauffeur_interpreter::Timing::Ticks,
                 }),
                 wall_time: !no_wall_time,
+                trace,
             },
         ),
         Command::States {

@@ -1,15 +1,19 @@
 //! `chauffeur run SCENARIO.toml`: a scenario's closed-loop run (the harness crate does it).
 //!
 //! Glue only: the scenario is loaded (errors drawn on standard error, exit 1), the flags
-//! replace its seed, policy or timing, the run's JSON lines go to standard output and its
-//! progress to standard error. Exit 0 when every accepted command ran with no fault, 1 on a
-//! fault, a timeout or a bad scenario.
+//! replace its seed, policy or timing, `--trace DIR` is opened before anything runs (a file or
+//! an unwritable folder: exit 1), the run's JSON lines go to standard output and its progress
+//! to standard error — a bar when standard error is a terminal, plain lines otherwise. Exit 0
+//! when every accepted command ran with no fault, 1 on a fault, a timeout, a bad scenario or
+//! a bad trace folder.
 
 use crate::output::Failure;
+use chauffeur_harness::progress::{PlainLines, ProgressBar, RunProgress};
 use chauffeur_harness::run::RunFailure;
-use chauffeur_harness::{load_scenario, run as run_scenario, PolicyKind, RunOptions};
+use chauffeur_harness::{load_scenario, run_with, PolicyKind, RunOptions, Trace};
 use chauffeur_interpreter::Timing;
-use std::path::Path;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// The flags of `chauffeur run`.
@@ -18,6 +22,8 @@ pub struct Flags {
     pub policy: Option<PolicyKind>,
     pub timing: Option<Timing>,
     pub wall_time: bool,
+    /// The folder of the trace's files.
+    pub trace: Option<PathBuf>,
 }
 
 pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
@@ -43,15 +49,27 @@ pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
         policy: flags.policy,
         wall_time: flags.wall_time,
     };
+    let mut trace = match &flags.trace {
+        Some(dir) => Some(Trace::create(dir).map_err(|e| Failure::Message(e.to_string()))?),
+        None => None,
+    };
+    let mut plain = PlainLines(crate::output::note);
+    let mut bar;
+    let progress: &mut dyn RunProgress = if std::io::stderr().is_terminal() {
+        bar = ProgressBar::new(scenario.stop_after_s);
+        &mut bar
+    } else {
+        &mut plain
+    };
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
-    let outcome = run_scenario(&scenario, &options, &mut out, &mut |line: &str| {
-        crate::output::note(line)
-    })
-    .map_err(|failure| match failure {
-        RunFailure::Start(error) => Failure::Message(error.to_string()),
-        RunFailure::Output(error) => Failure::from(error),
-    })?;
+    let outcome =
+        run_with(&scenario, &options, &mut out, progress, trace.as_mut()).map_err(|failure| {
+            match failure {
+                RunFailure::Start(error) => Failure::Message(error.to_string()),
+                RunFailure::Output(error) => Failure::from(error),
+            }
+        })?;
     Ok(if outcome.summary.success {
         ExitCode::SUCCESS
     } else {

@@ -9,20 +9,28 @@
 //! - [`geometry`]: the kinematic plant's geometry from the scenario's cockpit file;
 //! - [`run`]: a scenario run on the kinematic plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
-//!   a summary).
+//!   a summary);
+//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz) and the
+//!   [`TracedPlant`] seam through which a plant gives its signal columns;
+//! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
+//! - [`work`]: the controller cycle's work, counted per control period.
 //!
 //! Not here: the physics plant (the physics world is not yet a plant; a scenario asking for it
-//! is refused), the sensor-aware choice policy, traces. The harness parses no grammar and
+//! is refused), the sensor-aware choice policy. The harness parses no grammar and
 //! simulates no mechanism itself: those are the grammar, interpreter and physics crates'.
 
 #![warn(missing_docs)]
 
 pub mod diagnostic;
 pub mod geometry;
+pub mod progress;
 pub mod run;
 pub mod scenario;
+pub mod trace;
+pub mod work;
 
-pub use run::{run, RunOptions, RunOutcome, Summary};
+pub use run::{run, run_with, RunOptions, RunOutcome, Summary};
 pub use scenario::{
     load_scenario, parse_scenario, PlantKind, PolicyKind, Scenario, ScenarioCommand, ScenarioErrors,
 };
+pub use trace::{Trace, TracedPlant};

@@ -17,16 +17,25 @@
 //! `controller_cycle_p99_us`, `controller_cycle_max_us`), which [`RunOptions::wall_time`]
 //! leaves out.
 //!
-//! Not here: the physics plant, the sensor-aware policy, traces, the model's violations (the
-//! grammar's business, `chauffeur generate` prints them).
+//! Each accepted command's line gives its latencies (arrival to its first motion's start and
+//! to its last action's end), the summary the largest of each and the controller cycle's
+//! largest work counts ([`CycleWork`], deterministic: counted, not timed). With a [`Trace`]
+//! ([`run_with`]) the same lines, every action and the signals at 100 Hz go to files as well;
+//! progress goes to a [`RunProgress`] (plain lines, or a bar on a terminal).
+//!
+//! Not here: the physics plant, the sensor-aware policy, the model's violations (the
+//! grammar's business, `chauffeur generate` prints them), the trace's formats (`trace.rs`).
 
+use crate::progress::{PlainLines, RunProgress, RunStatus};
 use crate::scenario::{timing_name, PlantKind, PolicyKind, Scenario};
+use crate::trace::{ActionRecord, CheckRecord, ComparisonRecord, Trace, TracedPlant};
+use crate::work::{CountingPlant, CycleWork};
 use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
 use chauffeur_grammar::system::{SystemGenerator, SystemIgnore, SystemReaction};
 use chauffeur_interpreter::exec::{
     ExecConfig, ExecReport, Executor, Fault, FaultKind, Plan, PlannedTask, Progress, Timing,
 };
-use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant, Plant, PlantEvent};
+use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant, PlantEvent};
 use chauffeur_interpreter::CockpitModel;
 use serde::Serialize;
 use std::io::Write;
@@ -155,6 +164,11 @@ pub struct Execution {
     pub started_s: Option<f64>,
     /// When its last action finished, s; absent if the run stopped before.
     pub finished_s: Option<f64>,
+    /// From its arrival to the start of its first motion (an action of a limb), s; absent if
+    /// none started.
+    pub latency_first_motion_s: Option<f64>,
+    /// From its arrival to the end of its last action, s; absent if the run stopped before.
+    pub latency_done_s: Option<f64>,
     /// Regrabs its actions made to correct slips.
     pub regrabs: usize,
     /// The faults in its actions (a fault stops the run), in words.
@@ -229,6 +243,12 @@ pub struct Summary {
     pub max_rim_slip_deg: f64,
     /// The largest force a grip carried in a turn, N (the kinematic plant's virtual spring).
     pub max_grip_force_n: f64,
+    /// The largest latency from a command's arrival to its first motion, s (absent: none).
+    pub max_latency_first_motion_s: Option<f64>,
+    /// The largest latency from a command's arrival to its last action's end, s.
+    pub max_latency_done_s: Option<f64>,
+    /// The controller cycle's largest work: each count's largest over the control periods.
+    pub controller_cycle_max_work: CycleWork,
     /// The 99th percentile of one control period's work (reactions, scheduling, the
     /// executor's step, the kinematic plant's advance included), wall-clock µs.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -294,12 +314,158 @@ fn write_line(out: &mut dyn Write, record: &impl Serialize) -> std::io::Result<(
     out.flush()
 }
 
+/// A per-command line, to the output and the trace's `commands.jsonl`.
+fn write_command_line(
+    out: &mut dyn Write,
+    trace: &mut Option<&mut Trace>,
+    record: &impl Serialize,
+) -> std::io::Result<()> {
+    let text = serde_json::to_string(record).map_err(std::io::Error::other)?;
+    out.write_all(text.as_bytes())?;
+    out.write_all(b"\n")?;
+    out.flush()?;
+    match trace {
+        Some(trace) => trace.command_line(&text),
+        None => Ok(()),
+    }
+}
+
+/// The largest latencies of the accepted commands' lines written so far.
+#[derive(Default)]
+struct Latencies {
+    first_motion_s: Option<f64>,
+    done_s: Option<f64>,
+}
+
+impl Latencies {
+    fn add(&mut self, line: &Finished) {
+        if let Finished::Command(CommandLine {
+            outcome: CommandOutcome::Accepted(execution),
+            ..
+        }) = line
+        {
+            let larger = |a: Option<f64>, b: Option<f64>| match (a, b) {
+                (Some(a), Some(b)) => Some(a.max(b)),
+                (a, b) => a.or(b),
+            };
+            self.first_motion_s = larger(self.first_motion_s, execution.latency_first_motion_s);
+            self.done_s = larger(self.done_s, execution.latency_done_s);
+        }
+    }
+}
+
+/// The actions that finished since the last call, to the trace's `actions.jsonl`.
+fn trace_finished_actions(
+    trace: &mut Option<&mut Trace>,
+    written: &mut usize,
+    executor: &Executor<'_>,
+    scenario: &Scenario,
+    task_commands: &[Option<String>],
+) -> std::io::Result<()> {
+    let Some(trace) = trace else {
+        return Ok(());
+    };
+    let executed = &executor.report().executed;
+    while *written < executed.len() {
+        let done = &executed[*written];
+        *written += 1;
+        let comparison = done.compared.then(|| ComparisonRecord {
+            ok: done.checks.iter().all(|c| c.agrees),
+            checks: done
+                .checks
+                .iter()
+                .map(|c| CheckRecord::new(&c.values, c.agrees))
+                .collect(),
+        });
+        trace.action(&action_record(
+            executor,
+            scenario,
+            task_commands,
+            done.unit,
+            ActionTimes {
+                start_s: done.start_s,
+                end_s: Some(done.end_s),
+                planned_s: done.planned_s,
+                regrabs: done.n_regrabs,
+            },
+            comparison,
+            None,
+        ))?;
+    }
+    Ok(())
+}
+
+/// When an action ran, as its record gives it.
+struct ActionTimes {
+    start_s: f64,
+    end_s: Option<f64>,
+    planned_s: f64,
+    regrabs: usize,
+}
+
+fn action_record(
+    executor: &Executor<'_>,
+    scenario: &Scenario,
+    task_commands: &[Option<String>],
+    unit: usize,
+    times: ActionTimes,
+    comparison: Option<ComparisonRecord>,
+    fault: Option<String>,
+) -> ActionRecord {
+    let plan = executor.plan();
+    let planned = &plan.units()[unit];
+    let task = plan.task_of(unit);
+    ActionRecord {
+        unit,
+        task,
+        command: task_commands.get(task).cloned().flatten(),
+        terminals: planned
+            .terminals
+            .iter()
+            .map(|&t| scenario.system.name_of(t))
+            .collect(),
+        limbs: planned.limbs.iter().map(|l| l.as_str()).collect(),
+        control: planned.control.as_str(),
+        barrier: planned.barrier,
+        start_s: micro(times.start_s),
+        end_s: times.end_s.map(micro),
+        planned_s: micro(times.planned_s),
+        regrabs: times.regrabs,
+        comparison,
+        fault,
+    }
+}
+
+/// The signals row at the plant's time: the plant's columns, then the executor's
+/// (`squeeze_force_n`).
+fn trace_signals(
+    trace: &mut Trace,
+    plant: &dyn TracedPlant,
+    executor: &Executor<'_>,
+    row: &mut Vec<f64>,
+) -> std::io::Result<()> {
+    row.clear();
+    plant.signal_row(row);
+    let squeeze = executor
+        .running()
+        .filter_map(|running| running.module.turn())
+        .filter(|turn| turn.hands().len() > 1)
+        .flat_map(|turn| turn.hands())
+        .map(|hand| plant.contact_force_n(hand))
+        .reduce(f64::max);
+    row.push(squeeze.unwrap_or(f64::NAN));
+    trace.signal_row(plant.time_s(), row)
+}
+
+/// The columns [`trace_signals`] adds after the plant's.
+const EXECUTOR_SIGNAL_COLUMNS: [&str; 1] = ["squeeze_force_n"];
+
 /// How far past an arrival time a period's start may be and still count as on it (the plant's
 /// time is a sum of periods, so `0.1` may be `0.09999999999999999`).
 const ARRIVAL_EPSILON_S: f64 = 1e-9;
 
 /// The plant a scenario runs on, at its start.
-fn make_plant(scenario: &Scenario) -> Result<Box<dyn Plant>, RunFailure> {
+fn make_plant(scenario: &Scenario) -> Result<Box<dyn TracedPlant>, RunFailure> {
     match scenario.plant {
         PlantKind::Kinematic => Ok(Box::new(KinematicPlant::new(KinematicConfig {
             geometry: scenario.geometry.clone(),
@@ -315,6 +481,18 @@ pub fn run(
     options: &RunOptions,
     out: &mut dyn Write,
     progress: &mut dyn FnMut(&str),
+) -> Result<RunOutcome, RunFailure> {
+    run_with(scenario, options, out, &mut PlainLines(progress), None)
+}
+
+/// Runs `scenario` on its plant, writing the JSON lines to `out`, progress to `progress` and,
+/// with a `trace`, its files as the run goes.
+pub fn run_with(
+    scenario: &Scenario,
+    options: &RunOptions,
+    out: &mut dyn Write,
+    progress: &mut dyn RunProgress,
+    mut trace: Option<&mut Trace>,
 ) -> Result<RunOutcome, RunFailure> {
     let timing = options.timing.unwrap_or(scenario.timing);
     let policy_kind = options.policy.unwrap_or(scenario.policy);
@@ -332,7 +510,7 @@ pub fn run(
         bindings,
         Plan::starting_from(CockpitModel::default()),
         config,
-        plant.as_ref(),
+        &CountingPlant::new(plant.as_mut()),
     )
     .map_err(|e| RunFailure::Start(RunError(format!("the executor refuses its settings: {e}"))))?;
     let policy: Box<dyn ChoicePolicy> = match policy_kind {
@@ -359,9 +537,35 @@ pub fn run(
     let mut completed = 0;
     let mut harness_faults: Vec<Fault> = Vec::new();
     let mut cycles_us: Vec<f64> = Vec::new();
+    let mut latencies = Latencies::default();
+    // The planner command of each task, for the trace's actions.
+    let mut task_commands: Vec<Option<String>> = Vec::new();
+    let mut actions_traced = 0;
+    let mut signals = Vec::new();
+    let mut signals_at_s: Option<f64> = None;
+    if let Some(trace) = trace.as_deref_mut() {
+        let mut columns = plant.signal_columns();
+        columns.extend(EXECUTOR_SIGNAL_COLUMNS.map(String::from));
+        trace.signal_header(&columns)?;
+    }
+    let mut cycle_work = CycleWork::default();
+    let mut max_work = CycleWork::default();
+    let mut units_seen = 0;
     let end = loop {
         let cycle = Instant::now();
         let now = plant.time_s();
+        if let Some(trace) = trace.as_deref_mut() {
+            if signals_at_s != Some(now) {
+                signals_at_s = Some(now);
+                trace_signals(trace, plant.as_ref(), &executor, &mut signals)?;
+            }
+        }
+        progress.period(&RunStatus {
+            sim_s: now,
+            stop_after_s: scenario.stop_after_s,
+            wall_s: wall_start.elapsed().as_secs_f64(),
+            command: commands[..next].last().map(|c| c.name.as_str()),
+        });
         // Completions first: a command waiting on its predecessor arrives in this period.
         let report = executor.report();
         let mut k = 0;
@@ -376,7 +580,9 @@ pub fn run(
                 if matches!(done.line, Line::Command { .. }) {
                     completed += 1;
                 }
-                write_line(out, &finished(done, report, true, &[]))?;
+                let line = finished(done, executor.plan(), report, true, &[]);
+                latencies.add(&line);
+                write_command_line(out, &mut trace, &line)?;
                 n_lines += 1;
             } else {
                 k += 1;
@@ -410,7 +616,11 @@ pub fn run(
                         Some(&command.name),
                         &reaction,
                     ));
-                    progress(&format!(
+                    task_commands.push(Some(command.name.clone()));
+                    cycle_work.reactions += 1;
+                    cycle_work.components_dispatched += reaction.steps().len();
+                    cycle_work.terminals_emitted += reaction.emitted().len();
+                    progress.line(&format!(
                         "chauffeur run: {now:9.3} s  command {}/{} {} accepted",
                         next,
                         commands.len(),
@@ -431,15 +641,18 @@ pub fn run(
                 Some(reason) => {
                     ignored += 1;
                     previous_task = None;
-                    progress(&format!(
+                    cycle_work.reactions += 1;
+                    cycle_work.components_dispatched += reaction.steps().len();
+                    progress.line(&format!(
                         "chauffeur run: {now:9.3} s  command {}/{} {} ignored: {}",
                         next,
                         commands.len(),
                         command.name,
                         reason.as_str()
                     ));
-                    write_line(
+                    write_command_line(
                         out,
+                        &mut trace,
                         &CommandLine {
                             command: command.name.clone(),
                             at_s: command.at_s.map(micro),
@@ -481,6 +694,10 @@ pub fn run(
             })?;
             let task = executor.plan().n_tasks();
             executor.push(&PlannedTask::from_reaction(system, None, &ending));
+            task_commands.push(None);
+            cycle_work.reactions += 1;
+            cycle_work.components_dispatched += ending.steps().len();
+            cycle_work.terminals_emitted += ending.emitted().len();
             open.push(Open {
                 task,
                 line: Line::End {
@@ -499,7 +716,25 @@ pub fn run(
         if now + ARRIVAL_EPSILON_S >= scenario.stop_after_s {
             break RunEnd::Timeout;
         }
-        match executor.step(plant.as_mut()) {
+        let (step, reads, plant_commands) = {
+            let mut counted = CountingPlant::new(plant.as_mut());
+            let step = executor.step(&mut counted);
+            (step, counted.reads(), counted.commands())
+        };
+        cycle_work.add_step(executor.last_step_work());
+        cycle_work.plant_reads += reads;
+        cycle_work.plant_commands += plant_commands;
+        let n_units = executor.plan().units().len();
+        cycle_work.units_scheduled += n_units - units_seen;
+        units_seen = n_units;
+        trace_finished_actions(
+            &mut trace,
+            &mut actions_traced,
+            &executor,
+            scenario,
+            &task_commands,
+        )?;
+        match step {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
             // Everything has arrived and finished: what is left is writing it.
@@ -530,7 +765,11 @@ pub fn run(
             }
         }
         cycles_us.push(cycle.elapsed().as_secs_f64() * 1e6);
+        max_work.max_each(&cycle_work);
+        cycle_work = CycleWork::default();
     };
+    // The period the run stopped in.
+    max_work.max_each(&cycle_work);
     let report = executor.report();
     let faults: Vec<Fault> = report
         .faults
@@ -558,13 +797,47 @@ pub fn run(
         None => None,
     };
     let fault_words: Vec<String> = faults.iter().map(Fault::to_string).collect();
+    if let Some(trace) = trace.as_deref_mut() {
+        // What was running when the run stopped, with the fault if it is its action's.
+        for running in executor.running() {
+            let unit = running.unit;
+            let fault = faults
+                .first()
+                .filter(|fault| {
+                    let plan = executor.plan();
+                    let name: Vec<&str> = plan.units()[unit]
+                        .terminals
+                        .iter()
+                        .map(|&t| bindings.get(t).terminal.as_str())
+                        .collect();
+                    name.join("+") == fault.action
+                })
+                .map(Fault::to_string);
+            trace.action(&action_record(
+                &executor,
+                scenario,
+                &task_commands,
+                unit,
+                ActionTimes {
+                    start_s: running.start_s,
+                    end_s: None,
+                    planned_s: running.module.planned_s(),
+                    regrabs: running.module.n_corrections(),
+                },
+                None,
+                fault,
+            ))?;
+        }
+    }
     for left in open {
         let with = if Some(left.task) == owner_task {
             fault_words.as_slice()
         } else {
             &[]
         };
-        write_line(out, &finished(left, report, false, with))?;
+        let line = finished(left, executor.plan(), report, false, with);
+        latencies.add(&line);
+        write_command_line(out, &mut trace, &line)?;
         n_lines += 1;
     }
     let sim_s = plant.time_s();
@@ -610,10 +883,14 @@ pub fn run(
         max_arc_progress_difference_deg: micro(turns.max_arc_progress_difference_deg),
         max_rim_slip_deg: micro(turns.max_rim_slip_deg),
         max_grip_force_n: micro(turns.max_grip_force_n),
+        max_latency_first_motion_s: latencies.first_motion_s,
+        max_latency_done_s: latencies.done_s,
+        controller_cycle_max_work: max_work,
         controller_cycle_p99_us: options.wall_time.then(|| percentile(0.99)).flatten(),
         controller_cycle_max_us: options.wall_time.then(|| percentile(1.0)).flatten(),
     };
-    progress(&format!(
+    progress.end();
+    progress.line(&format!(
         "chauffeur run: {:9.3} s  {}{}",
         sim_s,
         match end {
@@ -644,29 +921,41 @@ enum Finished {
 
 /// The line of an open command (or the end of input), from what its task's actions did;
 /// `done`: whether they all finished.
-fn finished(open: Open, report: &ExecReport, done: bool, faults: &[String]) -> Finished {
+fn finished(
+    open: Open,
+    plan: &Plan,
+    report: &ExecReport,
+    done: bool,
+    faults: &[String],
+) -> Finished {
     let units: Vec<_> = report
         .executed
         .iter()
         .filter(|e| e.task == open.task)
         .collect();
     let started_s = units.iter().map(|e| e.start_s).reduce(f64::min).map(micro);
+    // A motion is an action of a limb: an event (a barrier) moves nothing.
+    let first_motion_s = units
+        .iter()
+        .filter(|e| !plan.units()[e.unit].limbs.is_empty())
+        .map(|e| e.start_s)
+        .reduce(f64::min);
     let execution = |dispatched: Vec<String>, terminals: Vec<String>, arrived_s: f64| {
-        let finished_s = done.then(|| {
-            micro(
-                units
-                    .iter()
-                    .map(|e| e.end_s)
-                    .reduce(f64::max)
-                    .unwrap_or(arrived_s),
-            )
+        let end_s = done.then(|| {
+            units
+                .iter()
+                .map(|e| e.end_s)
+                .reduce(f64::max)
+                .unwrap_or(arrived_s)
         });
         Execution {
             accepted: true,
             dispatched,
             terminals,
             started_s,
-            finished_s,
+            finished_s: end_s.map(micro),
+            latency_first_motion_s: first_motion_s.map(|s| micro(s - arrived_s)),
+            latency_done_s: end_s.map(|s| micro(s - arrived_s)),
             regrabs: units.iter().map(|e| e.n_regrabs).sum(),
             faults: faults.to_vec(),
         }

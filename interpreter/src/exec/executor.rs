@@ -151,6 +151,45 @@ pub struct ExecutedUnit {
     /// Whether the plant was compared with the model when it finished (and agreed: a
     /// disagreement stops the run with a fault instead).
     pub compared: bool,
+    /// What that comparison looked at, each quantity expected against measured (empty when
+    /// none was made).
+    pub checks: Vec<Checked>,
+}
+
+/// One quantity a model-against-plant comparison looked at: the model's value and the
+/// plant's (as a [`Mismatch`] holds them), and whether they agree within the tolerance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checked {
+    /// Expected and measured.
+    pub values: Mismatch,
+    /// Whether they agree.
+    pub agrees: bool,
+}
+
+/// The work one [`Executor::step`] did, counted (not timed): what the controller cycle's
+/// budget is judged on deterministically.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepWork {
+    /// Passes over the units at this instant (one more each time something finished in no
+    /// time).
+    pub rounds: usize,
+    /// Execution modules started.
+    pub modules_started: usize,
+    /// Execution modules stepped.
+    pub modules_stepped: usize,
+    /// Model-against-plant comparisons made.
+    pub comparisons: usize,
+}
+
+/// A unit running now.
+#[derive(Clone, Copy, Debug)]
+pub struct RunningUnit<'e> {
+    /// Its index in the plan's units.
+    pub unit: usize,
+    /// Its execution module.
+    pub module: &'e Module,
+    /// When it started, s.
+    pub start_s: f64,
 }
 
 /// What a turn measured.
@@ -230,72 +269,87 @@ fn unit_name(plan: &Plan, bindings: &BindingSet, unit: usize) -> String {
     names.join("+")
 }
 
-/// Compares what `limbs` hold and `controls`' positions with the model.
+/// Compares what `limbs` hold and `controls`' positions with the model: every quantity looked
+/// at, in order (the first that disagrees is the fault).
 fn compare(
     plant: &dyn Plant,
     model: &CockpitModel,
     limbs: &[Limb],
     controls: &[Control],
     config: &ExecConfig,
-) -> Option<Mismatch> {
+) -> Vec<Checked> {
+    let mut checks = Vec::with_capacity(limbs.len() + controls.len());
     for &limb in limbs {
         let expected = match model.hold(limb) {
             Hold::Free => None,
             Hold::On { control, .. } => Some(*control),
         };
         let measured = plant.grasp(limb).control();
-        if expected != measured {
-            return Some(Mismatch::Hold {
+        checks.push(Checked {
+            values: Mismatch::Hold {
                 limb,
                 expected,
                 measured,
-            });
-        }
+            },
+            agrees: expected == measured,
+        });
+    }
+    if controls.is_empty() {
+        return checks;
     }
     let reading = plant.controls();
     for &control in controls {
-        let mismatch = match control {
+        let (values, agrees) = match control {
             Control::Wheel => {
                 let (expected_deg, measured_deg) = (
                     model.wheel_angle_deg(),
                     reading.wheel_angle_rad.to_degrees(),
                 );
-                // A NaN reading disagrees rather than passing every check.
-                outside(expected_deg - measured_deg, config.wheel_tolerance_deg).then_some(
+                (
                     Mismatch::WheelAngle {
                         expected_deg,
                         measured_deg,
                     },
+                    // A NaN reading disagrees rather than passing every check.
+                    !outside(expected_deg - measured_deg, config.wheel_tolerance_deg),
                 )
             }
             Control::Accelerator | Control::Brake | Control::Clutch => {
                 let (expected, measured) = (model.travel(control), reading.travel(control));
-                outside(expected - measured, config.travel_tolerance).then_some(Mismatch::Travel {
-                    control,
-                    expected,
-                    measured,
-                })
+                (
+                    Mismatch::Travel {
+                        control,
+                        expected,
+                        measured,
+                    },
+                    !outside(expected - measured, config.travel_tolerance),
+                )
             }
-            Control::GearLever => (model.gear() != reading.lever.gear).then_some(Mismatch::Gear {
-                expected: model.gear(),
-                measured: reading.lever.gear,
-            }),
-            Control::Stalk => (Some(model.stalk()) != reading.stalk).then_some(Mismatch::Stalk {
-                expected: model.stalk(),
-                measured: reading.stalk,
-            }),
-            Control::Handbrake => {
-                (model.handbrake_on() != reading.handbrake.on).then_some(Mismatch::Handbrake {
+            Control::GearLever => (
+                Mismatch::Gear {
+                    expected: model.gear(),
+                    measured: reading.lever.gear,
+                },
+                model.gear() == reading.lever.gear,
+            ),
+            Control::Stalk => (
+                Mismatch::Stalk {
+                    expected: model.stalk(),
+                    measured: reading.stalk,
+                },
+                Some(model.stalk()) == reading.stalk,
+            ),
+            Control::Handbrake => (
+                Mismatch::Handbrake {
                     expected_on: model.handbrake_on(),
                     measured_on: reading.handbrake.on,
-                })
-            }
+                },
+                model.handbrake_on() == reading.handbrake.on,
+            ),
         };
-        if mismatch.is_some() {
-            return mismatch;
-        }
+        checks.push(Checked { values, agrees });
     }
-    None
+    checks
 }
 
 /// Runs `plan` on `plant` (from its current state) until every unit has finished or the
@@ -338,6 +392,7 @@ pub struct Executor<'b> {
     grips: Vec<(Limb, Control, Grip)>,
     report: ExecReport,
     stopped: bool,
+    work: StepWork,
 }
 
 impl<'b> Executor<'b> {
@@ -394,6 +449,7 @@ impl<'b> Executor<'b> {
                 turns: TurnFigures::default(),
             },
             stopped: false,
+            work: StepWork::default(),
         };
         executor.extend_to_plan();
         Ok(executor)
@@ -437,6 +493,26 @@ impl<'b> Executor<'b> {
         self.report
     }
 
+    /// The units running now, in plan order, with their modules (a turn's hands and figures).
+    pub fn running(&self) -> impl Iterator<Item = RunningUnit<'_>> + '_ {
+        self.states
+            .iter()
+            .enumerate()
+            .filter_map(|(unit, state)| match state {
+                State::Running { module, start_s } => Some(RunningUnit {
+                    unit,
+                    module,
+                    start_s: *start_s,
+                }),
+                _ => None,
+            })
+    }
+
+    /// The work the last [`Executor::step`] did.
+    pub fn last_step_work(&self) -> StepWork {
+        self.work
+    }
+
     /// Whether every unit of a task has finished.
     pub fn task_finished(&self, task: usize) -> bool {
         (0..self.states.len())
@@ -458,6 +534,7 @@ impl<'b> Executor<'b> {
     /// Starts what is ready and steps what runs at the plant's time, then — unless every unit
     /// has finished or a fault stopped it — advances the plant by one control period.
     pub fn step(&mut self, plant: &mut dyn Plant) -> Progress {
+        self.work = StepWork::default();
         if self.stopped {
             return Progress::Stopped;
         }
@@ -467,6 +544,7 @@ impl<'b> Executor<'b> {
         // Until nothing more finishes at this instant (an event, or an action already where
         // it should be, takes no time).
         loop {
+            self.work.rounds += 1;
             let mut finished_any = false;
             for u in 0..n {
                 if matches!(self.states[u], State::Pending)
@@ -479,6 +557,7 @@ impl<'b> Executor<'b> {
                         .iter()
                         .map(|&t| self.bindings.get(t))
                         .collect();
+                    self.work.modules_started += 1;
                     match Module::start(&bound, plant, &self.grips) {
                         Ok(module) => {
                             self.states[u] = State::Running {
@@ -501,6 +580,7 @@ impl<'b> Executor<'b> {
                     continue;
                 };
                 self.stepped_at[u] = Some(self.period);
+                self.work.modules_stepped += 1;
                 let start_s = *start_s;
                 match module.step(plant, now - start_s, dt) {
                     Status::Running => {}
@@ -521,18 +601,22 @@ impl<'b> Executor<'b> {
                             planned_s: module.planned_s(),
                             n_regrabs: module.n_corrections(),
                             compared: false,
+                            checks: Vec::new(),
                         });
                         self.states[u] = State::Done;
                         self.n_done += 1;
                         finished_any = true;
                         if compares(&self.plan, &self.states, u, &self.config) {
+                            let checks = check(&self.plan, &self.states, u, plant, &self.config);
+                            let mismatch =
+                                checks.iter().find(|c| !c.agrees).map(|c| c.values.clone());
                             if let Some(executed) = self.report.executed.last_mut() {
                                 executed.compared = true;
+                                executed.checks = checks;
                             }
                             self.report.n_comparisons += 1;
-                            if let Some(mismatch) =
-                                check(&self.plan, &self.states, u, plant, &self.config)
-                            {
+                            self.work.comparisons += 1;
+                            if let Some(mismatch) = mismatch {
                                 let action = unit_name(&self.plan, self.bindings, u);
                                 return self.fail(now, action, FaultKind::Disagreement(mismatch));
                             }
@@ -641,16 +725,17 @@ fn outside(difference: f64, tolerance: f64) -> bool {
     !matches!(difference.abs().partial_cmp(&tolerance), Some(Less | Equal))
 }
 
-/// The comparison due once unit `u` has finished, if any, and what disagrees.
+/// The comparison due once unit `u` has finished (every quantity it looks at; none if no
+/// comparison is due).
 fn check(
     plan: &Plan,
     states: &[State],
     u: usize,
     plant: &dyn Plant,
     config: &ExecConfig,
-) -> Option<Mismatch> {
+) -> Vec<Checked> {
     if !compares(plan, states, u, config) {
-        return None;
+        return Vec::new();
     }
     let unit = &plan.units()[u];
     let model = &plan.ticks()[unit.tick].model_after;
