@@ -6,17 +6,23 @@
 //!   the time limit and the planner commands (inline or from a stream file) — every field
 //!   checked where it is read, every error `file:line:col` naming the field;
 //! - [`diagnostic`]: the codes (`H0xx`) of what can be wrong in a scenario or its stream;
-//! - [`geometry`]: the kinematic plant's geometry from the scenario's cockpit file;
+//! - [`geometry`]: the plants' geometry from the scenario's cockpit file;
+//! - [`physics_plant`]: the interpreter's `Plant` on REEM-C simulated in Rapier (the physics
+//!   world), with the robot's own tolerances and limits;
+//! - [`streams`]: random valid planner-command streams of a system, for property tests;
 //! - [`policy`]: the sensor-aware choice policy (`policy = "sensor"`): each option scored by
 //!   REEM-C's arm IK at its grab points and arc ends (joint-limit margin), its travel and its
 //!   re-grabs, from a snapshot of the plant; and the joint margins of the grasps a run makes;
-//! - [`run`]: a scenario run on the kinematic plant — commands reacted as they arrive, planned
+//! - [`run`](mod@run): a scenario run on its plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
-//!   a summary).
+//!   a summary);
+//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz) and the
+//!   [`TracedPlant`] seam through which a plant gives its signal columns;
+//! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
+//! - [`work`]: the controller cycle's work, counted per control period.
 //!
-//! Not here: the physics plant (the physics world is not yet a plant; a scenario asking for it
-//! is refused), traces. The harness parses no grammar and
-//! simulates no mechanism itself: those are the grammar, interpreter and physics crates'.
+//! Not here: grammars and mechanisms. The harness parses no grammar and simulates no
+//! mechanism itself: those are the grammar, interpreter and physics crates'.
 
 #![warn(missing_docs)]
 
@@ -24,11 +30,15 @@ pub mod diagnostic;
 pub mod geometry;
 pub mod physics_plant;
 pub mod policy;
+pub mod progress;
 pub mod run;
 pub mod scenario;
 pub mod streams;
+pub mod trace;
+pub mod work;
 
-pub use run::{run, RunOptions, RunOutcome, Summary};
+pub use run::{run, run_with, RunOptions, RunOutcome, Summary};
 pub use scenario::{
     load_scenario, parse_scenario, PlantKind, PolicyKind, Scenario, ScenarioCommand, ScenarioErrors,
 };
+pub use trace::{Trace, TracedPlant};

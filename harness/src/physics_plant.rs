@@ -698,3 +698,31 @@ impl Plant for PhysicsPlant {
         events
     }
 }
+
+impl crate::trace::TracedPlant for PhysicsPlant {
+    /// The common columns, then every actuated joint's angle (`<joint>_deg`, in the robot's
+    /// order).
+    fn signal_columns(&self) -> Vec<String> {
+        let mut columns = crate::trace::common_signal_columns();
+        columns.extend(
+            self.world
+                .body
+                .joints()
+                .iter()
+                .map(|joint| format!("{}_deg", joint.name)),
+        );
+        columns
+    }
+
+    fn signal_row(&self, row: &mut Vec<f64>) {
+        crate::trace::common_signal_row(self, row);
+        for joint in self.world.body.joints() {
+            row.push(
+                self.world
+                    .body
+                    .angle(&self.world.world, &joint.name)
+                    .map_or(f64::NAN, f64::to_degrees),
+            );
+        }
+    }
+}

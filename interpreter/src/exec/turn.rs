@@ -173,6 +173,15 @@ impl Turn {
         self.max_tracking_error_rad.to_degrees()
     }
 
+    /// The wheel-angle reference `elapsed_s` after the turn started, rad (during a regrab,
+    /// where the reference stands).
+    pub fn reference_rad(&self, elapsed_s: f64) -> f64 {
+        let since_s = match self.phase {
+            Phase::Turning { since_s } | Phase::Regrabbing { since_s, .. } => since_s,
+        };
+        self.reference.at(elapsed_s - since_s).p
+    }
+
     /// The largest squeeze between the hands while turning, N (`None` on a plant without
     /// forces, or with one hand).
     pub fn max_squeeze_n(&self) -> Option<f64> {
