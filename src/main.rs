@@ -157,6 +157,14 @@ enum Command {
         /// Replaces the scenario's timing: `async` (each limb its own queue) or `ticks`.
         #[arg(long, value_enum)]
         timing: Option<TimingArg>,
+        /// Replaces the scenario's plant: `kinematic` (ideal, no forces) or `physics` (REEM-C
+        /// in Rapier; the cockpit must name its robot).
+        #[arg(long, value_enum)]
+        plant: Option<PlantArg>,
+        /// Replaces the scenario's disturbance (a disturbance file, docs/disturbance-file.md),
+        /// read with the run's seed.
+        #[arg(long, value_name = "FILE")]
+        disturbance: Option<PathBuf>,
         /// Leave the wall-clock figures (wall_s, real_time_factor, controller_cycle_*) out of
         /// the summary, so that two runs print the same bytes.
         #[arg(long)]
@@ -249,6 +257,12 @@ enum RunPolicyArg {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum PlantArg {
+    Kinematic,
+    Physics,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum TimingArg {
     Async,
     Ticks,
@@ -332,12 +346,19 @@ fn main() -> ExitCode {
             seed,
             policy,
             timing,
+            plant,
+            disturbance,
             no_wall_time,
             trace,
         } => run::run(
             &scenario,
             run::Flags {
                 seed,
+                plant: plant.map(|p| match p {
+                    PlantArg::Kinematic => chauffeur_harness::PlantKind::Kinematic,
+                    PlantArg::Physics => chauffeur_harness::PlantKind::Physics,
+                }),
+                disturbance,
                 policy: policy.map(|p| match p {
                     RunPolicyArg::First => chauffeur_harness::PolicyKind::First,
                     RunPolicyArg::Random => chauffeur_harness::PolicyKind::Random,

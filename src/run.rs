@@ -1,7 +1,7 @@
 //! `chauffeur run SCENARIO.toml`: a scenario's closed-loop run (the harness crate does it).
 //!
 //! Glue only: the scenario is loaded (errors drawn on standard error, exit 1), the flags
-//! replace its seed, policy or timing, `--trace DIR` is opened before anything runs (a file or
+//! replace its seed, policy, timing, plant or disturbance (read with the run's seed), `--trace DIR` is opened before anything runs (a file or
 //! an unwritable folder: exit 1), the run's JSON lines go to standard output and its progress
 //! to standard error — a bar when standard error is a terminal, plain lines otherwise. Exit 0
 //! when every accepted command ran with no fault, 1 on a fault, a timeout, a bad scenario or
@@ -10,8 +10,10 @@
 use crate::output::Failure;
 use chauffeur_harness::progress::{PlainLines, ProgressBar, RunProgress};
 use chauffeur_harness::run::RunFailure;
-use chauffeur_harness::{load_scenario, run_with, PolicyKind, RunOptions, Trace};
+use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
+use chauffeur_harness::{load_scenario, run_with, PlantKind, PolicyKind, RunOptions, Trace};
 use chauffeur_interpreter::Timing;
+use chauffeur_physics::disturbance::load_disturbance;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -19,6 +21,10 @@ use std::process::ExitCode;
 /// The flags of `chauffeur run`.
 pub struct Flags {
     pub seed: Option<u64>,
+    /// Replaces the scenario's plant.
+    pub plant: Option<PlantKind>,
+    /// Replaces the scenario's disturbance.
+    pub disturbance: Option<PathBuf>,
     pub policy: Option<PolicyKind>,
     pub timing: Option<Timing>,
     pub wall_time: bool,
@@ -38,7 +44,19 @@ pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
         })?,
         None => scenario,
     };
-    if let Some(disturbance) = &scenario.disturbance {
+    let mut scenario = scenario;
+    if let Some(plant) = flags.plant {
+        scenario.plant = plant;
+    }
+    if let Some(path) = &flags.disturbance {
+        let disturbance = load_disturbance(path, scenario.seed, DISTURBANCE_STEP_S)
+            .map_err(|e| Failure::Diagnostic(e.render()))?;
+        scenario.disturbance = Some(NamedDisturbance {
+            path: path.clone(),
+            disturbance,
+        });
+    }
+    if let (Some(disturbance), PlantKind::Kinematic) = (&scenario.disturbance, scenario.plant) {
         crate::output::note(&format!(
             "chauffeur run: note: the kinematic plant has no car body: the disturbance `{}` is checked, not applied",
             disturbance.path.display()

@@ -179,3 +179,58 @@ fn a_fault_exits_1_with_the_fault_on_its_commands_line() {
     );
     assert_eq!(lines.last().unwrap()["end"], "fault");
 }
+
+#[test]
+fn the_plant_and_disturbance_flags_replace_the_scenarios_and_bad_ones_stop_before_the_run() {
+    // A disturbance file that is not there: exit 1, its path named, nothing on standard output.
+    let out = chauffeur(&[
+        "run",
+        "scenarios/runs/start_off.toml",
+        "--disturbance",
+        "scenarios/disturbances/no_such_road.toml",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("scenarios/disturbances/no_such_road.toml"));
+    assert!(out.stdout.is_empty());
+    // A disturbance whose values are out of range: exit 1 at its field.
+    let road = scratch(
+        "bad_road.toml",
+        "duration_s = 1e300\n[road]\nclass = \"C\"\nspeed_mps = 15.0\nwheelbase_m = 2.55\ntrack_m = 1.50\n",
+    );
+    let out = chauffeur(&[
+        "run",
+        "scenarios/runs/start_off.toml",
+        "--disturbance",
+        road.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("duration_s"),
+        "{}",
+        text(&out.stderr)
+    );
+    // Not a plant: bad usage.
+    let out = chauffeur(&["run", "scenarios/runs/start_off.toml", "--plant", "rapier"]);
+    assert_eq!(out.status.code(), Some(2));
+    // The physics plant named on the command line is the one the summary reports (a scenario
+    // that stops at once keeps the run short).
+    let scenario = scratch(
+        "physics_short.toml",
+        &format!(
+            "cockpit = \"{root}/scenarios/cockpit/compact_car_assisted.toml\"\nsystem = \"{root}/scenarios/systems/cockpit.toml\"\nseed = 1\npolicy = \"first\"\ntiming = \"async\"\nplant = \"kinematic\"\nstop_after_s = 0.5\n[[command]]\nname = \"StartOff\"\n",
+            root = env!("CARGO_MANIFEST_DIR")
+        ),
+    );
+    let out = chauffeur(&["run", scenario.to_str().unwrap(), "--plant", "physics"]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a timeout: {}",
+        text(&out.stderr)
+    );
+    let stdout = text(&out.stdout);
+    let summary: serde_json::Value =
+        serde_json::from_str(stdout.lines().last().expect("a summary")).expect("JSON");
+    assert_eq!(summary["plant"], "physics");
+    assert_eq!(summary["end"], "timeout");
+}

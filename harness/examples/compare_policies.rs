@@ -7,8 +7,7 @@
 //! ```
 //!
 //! `SEEDS` (default 20): seeds 1..=SEEDS. The plant (default `kinematic`): the kinematic plant
-//! has no car body, so the road is checked but not applied; the physics plant applies it (and
-//! runs in the compact car with the assisted handbrake, which REEM-C's arm can hold).
+//! has no car body, so the road is checked but not applied; the physics plant applies it.
 
 use chauffeur_grammar::generator::{Choice, ChoicePolicy, Config};
 use chauffeur_grammar::system::{SystemGenerator, SystemTerminal};
@@ -18,7 +17,6 @@ use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
 use chauffeur_harness::{load_scenario, run, PlantKind, PolicyKind, RunOptions, Scenario};
 use chauffeur_interpreter::action::Control;
 use chauffeur_interpreter::plant::{KinematicConfig, KinematicPlant};
-use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_physics::disturbance::load_disturbance;
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
@@ -50,12 +48,7 @@ fn scenario(
         .map_err(shown)?
         .with_seed(seed)
         .map_err(shown)?;
-    if plant == PlantKind::Physics {
-        let cockpit = root.join("scenarios/cockpit/compact_car_assisted.toml");
-        scenario.cockpit = load_cockpit(&cockpit).map_err(|e| e.to_string())?;
-        scenario.cockpit_path = cockpit;
-        scenario.plant = PlantKind::Physics;
-    }
+    scenario.plant = plant;
     scenario.disturbance = match road {
         None => None,
         Some(road) => Some(NamedDisturbance {

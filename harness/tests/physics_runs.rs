@@ -2,7 +2,7 @@
 //! and on a class-C road, for seeds 1–5, in both timings — REEM-C simulated in Rapier working
 //! every control the four scenarios use.
 //!
-//! The car is the compact car with an assisted handbrake
+//! The bundled scenarios' car is the compact car with an assisted handbrake
 //! (`scenarios/cockpit/compact_car_assisted.toml`: REEM-C's arm cannot hold the real lever).
 //!
 //! Eighty runs of a minute of simulated time each: in an optimised build a few minutes, so
@@ -13,7 +13,6 @@ use chauffeur_harness::scenario::{NamedDisturbance, ScenarioCommand};
 use chauffeur_harness::streams::valid_stream;
 use chauffeur_harness::{load_scenario, run, PlantKind, RunOptions, Scenario};
 use chauffeur_interpreter::Timing;
-use chauffeur_physics::cockpit::load_cockpit;
 use chauffeur_physics::disturbance::load_disturbance;
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
@@ -30,11 +29,6 @@ fn scenario(name: &str, seed: u64, road: bool) -> Scenario {
     let mut scenario =
         load_scenario(&path).unwrap_or_else(|errors| panic!("{name}: {} errors", errors.len()));
     scenario.plant = PlantKind::Physics;
-    // The compact car with the assisted handbrake: REEM-C's arm cannot hold the real lever's
-    // spring with its button in (see the cockpit file).
-    let cockpit_path = scenarios().join("cockpit/compact_car_assisted.toml");
-    scenario.cockpit = load_cockpit(&cockpit_path).expect("the bundled cockpit");
-    scenario.cockpit_path = cockpit_path;
     if road {
         let path = scenarios().join("disturbances/road_class_c.toml");
         let disturbance = load_disturbance(&path, seed, 0.001).expect("the bundled road");

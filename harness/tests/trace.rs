@@ -159,7 +159,10 @@ fn the_three_files_hold_every_command_action_and_control_period() {
             turning += 1;
             // The kinematic plant follows its reference within the turn's tracking error.
             let wanted: f64 = row[reference].parse().unwrap();
-            assert!((wanted - measured).abs() <= 1.0, "row {k}: {wanted} against {measured}");
+            assert!(
+                (wanted - measured).abs() <= 1.0,
+                "row {k}: {wanted} against {measured}"
+            );
         }
         // The kinematic plant has no forces: no squeeze.
         assert!(row[header.len() - 1].is_empty(), "row {k}");
