@@ -65,6 +65,11 @@ const WHEEL_BIAS_MAX_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// holding it still, rad (0.05°, 5°/s).
 const WHEEL_STILL_RAD: f64 = 0.05 * std::f64::consts::PI / 180.0;
 
+/// How far the hands' targets move apart per newton of internal force each period, m/N (at
+/// 5e-5 a 90°/s turn squeezed 9.1 N, at 1e-4 7.6 N), and the largest offset, m.
+const SQUEEZE_COMPLIANCE_M_PER_N: f64 = 1e-4;
+const SQUEEZE_OFFSET_MAX_M: f64 = 0.02;
+
 /// How much of a held mechanism's shortfall from its reference is added to its hand's bias
 /// each control period.
 const REFERENCE_INTEGRAL: f64 = 0.1;
@@ -141,6 +146,9 @@ pub struct PhysicsPlant {
     advance_squeeze_n: Option<f64>,
     /// The wheel angle the hands' points implied at the last period, rad.
     implied_wheel_rad: Option<f64>,
+    /// How far apart along the line between them the two hands on the rim are sent beyond
+    /// their points, m (positive: apart): integrated from the squeeze between them.
+    squeeze_offset_m: f64,
     figures: PhysicsFigures,
 }
 
@@ -223,6 +231,7 @@ impl PhysicsPlant {
             wheel_bias_rad: 0.0,
             advance_squeeze_n: None,
             implied_wheel_rad: None,
+            squeeze_offset_m: 0.0,
             figures: PhysicsFigures::default(),
         };
         for limb in Limb::ALL {
@@ -297,6 +306,7 @@ impl PhysicsPlant {
     /// Turns each limb's command into the world's.
     fn send_commands(&mut self) {
         self.update_wheel_bias();
+        let chord = self.update_squeeze_offset();
         for limb in Limb::ALL {
             let record = &self.limbs[limb.index()];
             let Some(command) = record.command else {
@@ -305,28 +315,37 @@ impl PhysicsPlant {
             let side = side_of(limb);
             let held = record.grasp.control();
             if is_hand(limb) {
-                let point =
-                    match command {
-                        LimbCommand::Point { position, .. } => match &record.grasp {
-                            // A hand on the rim goes along it by the wheel's bias: both hands alike,
-                            // so they stay coupled.
-                            Grasp::Holding {
-                                control: Control::Wheel,
-                                ..
-                            } => Some(self.geometry.rim_point(
+                let point = match command {
+                    LimbCommand::Point { position, .. } => match &record.grasp {
+                        // A hand on the rim goes along it by the wheel's bias: both hands alike,
+                        // so they stay coupled.
+                        Grasp::Holding {
+                            control: Control::Wheel,
+                            ..
+                        } => {
+                            let on_rim = self.geometry.rim_point(
                                 self.geometry.rim_angle_of(position) + self.wheel_bias_rad,
-                            )),
-                            _ => Some(position),
-                        },
-                        LimbCommand::Control(reference) => {
-                            if let ControlReference::Handbrake { button, .. } = reference {
-                                if held == Some(Control::Handbrake) {
-                                    self.world.set_handbrake_button(button);
-                                }
-                            }
-                            self.reference_point(limb, reference)
+                            );
+                            // Apart (or together) along the line between the hands by
+                            // the squeeze's offset, half each.
+                            let half = 0.5 * self.squeeze_offset_m;
+                            Some(match (chord, side) {
+                                (Some(u), Side::Left) => on_rim - u * half,
+                                (Some(u), Side::Right) => on_rim + u * half,
+                                (None, _) => on_rim,
+                            })
                         }
-                    };
+                        _ => Some(position),
+                    },
+                    LimbCommand::Control(reference) => {
+                        if let ControlReference::Handbrake { button, .. } = reference {
+                            if held == Some(Control::Handbrake) {
+                                self.world.set_handbrake_button(button);
+                            }
+                        }
+                        self.reference_point(limb, reference)
+                    }
+                };
                 if let Some(p) = point {
                     self.world
                         .command_hand(side, HandTarget::Point(Point3::from(to_na(p))));
@@ -389,6 +408,35 @@ impl PhysicsPlant {
                 .clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
         }
         self.implied_wheel_rad = Some(mean);
+    }
+
+    /// The squeeze's offset from the internal force between two hands on the rim over the last
+    /// period: the two stiff arms sag differently under the wheel's load and pull against each
+    /// other through it (measured: 35.7 N at 90°/s); moving their targets along the line
+    /// between them by what the internal force says takes it out, as an admittance. Returns
+    /// that line (left grip to right grip, unit) while both hands hold the rim; zero offset and
+    /// `None` otherwise.
+    fn update_squeeze_offset(&mut self) -> Option<Vec3> {
+        let both = [Side::Left, Side::Right].map(|side| {
+            let angle = self.world.held_rim_angle(side)?;
+            let force = self.world.grasp_force(side)?;
+            Some((
+                self.geometry.rim_point(angle),
+                Vec3::new(force.x as f64, force.y as f64, force.z as f64),
+            ))
+        });
+        let [Some((left, f_left)), Some((right, f_right))] = both else {
+            self.squeeze_offset_m = 0.0;
+            return None;
+        };
+        let u = (right - left).normalized();
+        // The grasps' forces on the hands along the line between them, half their difference:
+        // the offset moves against it, which takes the squeeze out (measured at 90°/s: 35.7 N
+        // without the offset, 7.6 N with it).
+        let internal = 0.5 * (f_left.dot(u) - f_right.dot(u));
+        self.squeeze_offset_m = (self.squeeze_offset_m - SQUEEZE_COMPLIANCE_M_PER_N * internal)
+            .clamp(-SQUEEZE_OFFSET_MAX_M, SQUEEZE_OFFSET_MAX_M);
+        Some(u)
     }
 
     /// Takes the grasps asked for whose limb has come within the capture tolerance.

@@ -280,14 +280,15 @@ fn run_with(
 
 /// Two hands turning 45° in 0.5 s (90°/s on average, 169°/s at the peak of the minimum-jerk
 /// reference) and 90° in 0.5 s (180°/s on average). Issue 10's targets are RMS ≤ 1°, squeeze
-/// ≤ 20 N, no slip at ≥ 90°/s: met at 90°/s except the squeeze (measured 35.7 N), missed at
-/// 180°/s (measured RMS 2.04°, squeeze 47.8 N). The bounds here hold what was measured, with
-/// a margin, so that a regression fails.
+/// ≤ 20 N, no slip at ≥ 90°/s: met at 90°/s (measured RMS 0.86°, squeeze 7.6 N with the
+/// plant's squeeze admittance; 35.7 N without it); at 180°/s the squeeze is held to 30 N
+/// (measured 24.3 N) and the RMS misses (measured 2.13°, bounded here at 2.5° so that a
+/// regression fails).
 #[test]
 fn two_hands_turn_at_90_and_180_degrees_a_second() {
     // (arc, duration, RMS bound °, squeeze bound N)
     for (arc_deg, duration_s, rms_bound, squeeze_bound) in
-        [(45.0, 0.5, 1.0, 40.0), (90.0, 0.5, 2.5, 55.0)]
+        [(45.0, 0.5, 1.0, 20.0), (90.0, 0.5, 2.5, 30.0)]
     {
         let bindings = bindings_turning(arc_deg, duration_s);
         // Still holding at the end: let go at 90°, the wheel's centring spring turns it back
@@ -318,21 +319,21 @@ fn two_hands_turn_at_90_and_180_degrees_a_second() {
     }
 }
 
-/// With a grip weaker than what a hand carries while turning at 90°/s (60 N against the
-/// ~100 N measured) but enough to hold the wheel still, a hand slips, regrabs the rim and the
-/// turn is completed.
+/// With a grip weaker than what a hand carries for the slip time while turning at 180°/s
+/// (30 N; at 40 N the 75 N peaks are too short to break a grasp), a hand slips, regrabs the
+/// rim and the turn is completed.
 #[test]
 fn a_weak_grip_slips_regrabs_and_completes_the_turn() {
-    let bindings = bindings_turning(45.0, 0.5);
+    let bindings = bindings_turning(90.0, 0.5);
     let mut config = PhysicsPlantConfig::default();
-    config.world.grip_strength_n = 60.0;
+    config.world.grip_strength_n = 30.0;
     let (plant, report) = run_with(&bindings, &TWO_HAND_TURN[..4], &config);
     eprintln!(
         "weak grip: {:?}, regrabs {}",
         report.faults, report.n_regrabs
     );
     assert!(report.faults.is_empty(), "{:?}", report.faults);
-    assert!(report.n_regrabs >= 1, "no slip at a 60 N grip");
+    assert!(report.n_regrabs >= 1, "no slip at a 30 N grip");
     let wheel_deg = plant.controls().wheel_angle_rad.to_degrees();
-    assert!((wheel_deg - 45.0).abs() <= 1.0, "wheel at {wheel_deg}°");
+    assert!((wheel_deg - 90.0).abs() <= 1.0, "wheel at {wheel_deg}°");
 }
