@@ -1,10 +1,11 @@
-//! The kinematic plant's geometry from a cockpit file: where the scenario's cockpit puts the
+//! The plants' geometry from a cockpit file (the kinematic plant's whole world, and the physics
+//! plant's map from control positions to points): where the scenario's cockpit puts the
 //! wheel, the pedals, the lever, the stalk and the handbrake, in the interpreter's terms
 //! ([`CockpitGeometry`], which says it is to be filled from a plant's own configuration).
 //!
 //! Only the geometry: the mechanisms' forces, frictions and masses are the physics plant's.
-//! Not everything a cockpit file can say fits: the kinematic plant has one arm length and
-//! slant for the three pedals, so a cockpit whose pedals differ there is refused (in words;
+//! Not everything a cockpit file can say fits: the geometry has one arm length and slant for
+//! the three pedals, so a cockpit whose pedals differ there is refused (in words;
 //! the scenario places the error).
 
 use chauffeur_interpreter::plant::{CockpitGeometry, Vec3};
