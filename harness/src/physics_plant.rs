@@ -651,10 +651,9 @@ impl Plant for PhysicsPlant {
             if held.control() == Some(Control::Handbrake) {
                 self.world.set_handbrake_button(false);
             }
-        } else if let Some(kind) = held.control().and_then(pedal_kind) {
+        } else if held.control().and_then(pedal_kind).is_some() {
             // Off the pad: the foot stays where it is until its next point.
             let here = self.world.foot_point(side_of(limb));
-            let _ = kind;
             self.world.command_foot(side_of(limb), here);
         }
     }
