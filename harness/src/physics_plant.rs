@@ -61,6 +61,10 @@ pub const FOOT_LIMITS: LimbLimits = LimbLimits {
 /// each control period, and the largest bias, rad (5°).
 const WHEEL_INTEGRAL: f64 = 0.1;
 const WHEEL_BIAS_MAX_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// How many control periods ahead of the hands' points on the rim the hands are sent while
+/// they turn the wheel (see [`PhysicsPlant::update_wheel_bias`]).
+const WHEEL_LEAD_PERIODS: f64 = 1.0;
+
 /// How little the hands' implied wheel angle may move in a period for them to count as
 /// holding it still, rad (0.05°, 5°/s).
 const WHEEL_STILL_RAD: f64 = 0.05 * std::f64::consts::PI / 180.0;
@@ -102,10 +106,21 @@ pub struct PhysicsPlantConfig {
 impl Default for PhysicsPlantConfig {
     fn default() -> PhysicsPlantConfig {
         PhysicsPlantConfig {
-            world: WorldConfig::default(),
+            world: WorldConfig::closed_loop(),
             handbrake_on: true,
         }
     }
+}
+
+/// The wheel angle the hands on the rim implied at a period: the mean of their points' angles
+/// less their grips' offsets.
+#[derive(Clone, Copy, Debug)]
+struct ImpliedWheel {
+    angle_rad: f64,
+    /// How many hands it is the mean of.
+    hands: usize,
+    /// How far it moved since the period before, rad (0 when the hands changed).
+    moved_rad: f64,
 }
 
 /// A limb's sensed state and what it was told.
@@ -142,10 +157,13 @@ pub struct PhysicsPlant {
     /// How far along the rim past their commanded points the hands on the wheel are sent, rad
     /// (see [`PhysicsPlant::update_wheel_bias`]).
     wheel_bias_rad: f64,
+    /// How far ahead of the hands' points on the rim they are sent while they turn it, rad
+    /// (see [`PhysicsPlant::update_wheel_bias`]).
+    wheel_lead_rad: f64,
     /// The largest squeeze between the hands over the last advance, N.
     advance_squeeze_n: Option<f64>,
-    /// The wheel angle the hands' points implied at the last period, rad.
-    implied_wheel_rad: Option<f64>,
+    /// The wheel angle the hands' points implied at the last period.
+    implied_wheel: Option<ImpliedWheel>,
     /// How far apart along the line between them the two hands on the rim are sent beyond
     /// their points, m (positive: apart): integrated from the squeeze between them.
     squeeze_offset_m: f64,
@@ -229,8 +247,9 @@ impl PhysicsPlant {
             }),
             broken: None,
             wheel_bias_rad: 0.0,
+            wheel_lead_rad: 0.0,
             advance_squeeze_n: None,
-            implied_wheel_rad: None,
+            implied_wheel: None,
             squeeze_offset_m: 0.0,
             figures: PhysicsFigures::default(),
         };
@@ -324,7 +343,9 @@ impl PhysicsPlant {
                             ..
                         } => {
                             let on_rim = self.geometry.rim_point(
-                                self.geometry.rim_angle_of(position) + self.wheel_bias_rad,
+                                self.geometry.rim_angle_of(position)
+                                    + self.wheel_bias_rad
+                                    + self.wheel_lead_rad,
                             );
                             // Apart (or together) along the line between the hands by
                             // the squeeze's offset, half each.
@@ -365,11 +386,12 @@ impl PhysicsPlant {
         }
     }
 
-    /// The wheel's bias from the hands on the rim: the mean of the wheel angles their points
-    /// imply (each point's rim angle less its grip's offset) against the sensed angle,
-    /// integrated, so that the hands hold the wheel where they mean to against its friction,
-    /// its centring and their arms' sag (measured without it: a lane change's −30° step ended
-    /// at −31.2°). Zero while no hand holds the rim.
+    /// The wheel's bias and lead from the hands on the rim. The bias: the mean of the wheel
+    /// angles their points imply (each point's rim angle less its grip's offset) against the
+    /// sensed angle, integrated, so that the hands hold the wheel where they mean to against
+    /// its friction, its centring and their arms' sag (measured without it: a lane change's −30° step ended
+    /// at −31.2°). The lead: how far that mean moved over the last period, sent ahead by
+    /// [`WHEEL_LEAD_PERIODS`]. Both zero while no hand holds the rim.
     fn update_wheel_bias(&mut self) {
         let measured = self.world.wheel_angle_rad();
         let implied: Vec<f64> = self
@@ -393,7 +415,8 @@ impl PhysicsPlant {
             .collect();
         if implied.is_empty() {
             self.wheel_bias_rad = 0.0;
-            self.implied_wheel_rad = None;
+            self.wheel_lead_rad = 0.0;
+            self.implied_wheel = None;
             return;
         }
         let mean = implied.iter().sum::<f64>() / implied.len() as f64;
@@ -401,13 +424,39 @@ impl PhysicsPlant {
         // WHEEL_STILL_RAD since the last period): integrated during a fast turn, the bias
         // winds up and overshoots its end (measured: a 45° turn in 0.5 s, RMS 0.89° → 1.11°).
         let still = self
-            .implied_wheel_rad
-            .is_some_and(|last| (mean - last).abs() < WHEEL_STILL_RAD);
+            .implied_wheel
+            .is_some_and(|last| (mean - last.angle_rad).abs() < WHEEL_STILL_RAD);
         if still {
             self.wheel_bias_rad = (self.wheel_bias_rad + WHEEL_INTEGRAL * (mean - measured))
                 .clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
         }
-        self.implied_wheel_rad = Some(mean);
+        // One period ahead along the way the points move: the arms follow their targets about
+        // a period late (the motors' damping over their stiffness, 15 ms, and the targets held
+        // over each period), so they are sent where the points will be. Measured on the
+        // two-hand turns: RMS 0.86° → 0.30° at 90°/s and 2.13° → 0.45° at 180°/s; a lead of
+        // 0.8 or 1.2 periods tracked worse at one rate or the other, 2 periods worse at both.
+        // Not when a hand has just taken or left the rim (the mean then jumps by what the two
+        // hands' points differ, which is no motion), and no more than the smaller of this
+        // period's motion and the last's, in the same direction: a turn that starts from the
+        // sensed angle jumps to it in one period, and sent a period further it pushed the
+        // grip to 100 N (measured, lane change on the class C road).
+        let moved = match self.implied_wheel {
+            Some(last) if last.hands == implied.len() => mean - last.angle_rad,
+            _ => 0.0,
+        };
+        let moved_before = self.implied_wheel.map_or(0.0, |last| last.moved_rad);
+        let steady = if moved * moved_before > 0.0 {
+            moved.signum() * moved.abs().min(moved_before.abs())
+        } else {
+            0.0
+        };
+        self.wheel_lead_rad =
+            (WHEEL_LEAD_PERIODS * steady).clamp(-WHEEL_BIAS_MAX_RAD, WHEEL_BIAS_MAX_RAD);
+        self.implied_wheel = Some(ImpliedWheel {
+            angle_rad: mean,
+            hands: implied.len(),
+            moved_rad: moved,
+        });
     }
 
     /// The squeeze's offset from the internal force between two hands on the rim over the last

@@ -520,7 +520,7 @@ fn make_plant(scenario: &Scenario) -> Result<Box<dyn TracedPlant>, RunFailure> {
                         .disturbance
                         .as_ref()
                         .map(|named| named.disturbance.clone()),
-                    ..WorldConfig::default()
+                    ..WorldConfig::closed_loop()
                 },
                 ..PhysicsPlantConfig::default()
             };

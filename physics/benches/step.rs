@@ -59,7 +59,7 @@ type Tweak = fn(&mut SeatedWorld);
 
 fn step(c: &mut Criterion) {
     println!();
-    println!("step: µs per 1 kHz step, mean of 2,000 steps: once the idle legs fell asleep");
+    println!("step: µs per step (1 ms unless the row says otherwise), mean of 2,000 steps: once the idle legs fell asleep");
     println!(
         "(after 3 s; Rapier puts them to sleep within 1 s), and with sleeping off (legs awake)"
     );
@@ -72,7 +72,7 @@ fn step(c: &mut Criterion) {
         lock_torso,
         ..WorldConfig::default()
     };
-    let settings: [(&str, WorldConfig, Option<Tweak>); 11] = [
+    let settings: [(&str, WorldConfig, Option<Tweak>); 13] = [
         ("torso driven, 4 iterations", iterations(4, false), None),
         ("torso driven, 2 iterations", driven.clone(), None),
         ("torso driven, 1 iteration", iterations(1, false), None),
@@ -98,6 +98,17 @@ fn step(c: &mut Criterion) {
         (
             "1 iteration, right foot braking",
             iterations(1, true),
+            Some(braking),
+        ),
+        // Per 2 ms step: halve for the cost per simulated millisecond.
+        (
+            "closed loop: 2 ms step, 1 substep, 2 PGS",
+            WorldConfig::closed_loop(),
+            None,
+        ),
+        (
+            "closed loop, right foot braking",
+            WorldConfig::closed_loop(),
             Some(braking),
         ),
     ];
@@ -131,6 +142,11 @@ fn step(c: &mut Criterion) {
     });
     no_sleeping(&mut sim);
     c.bench_function("step/full_world_1_iteration_awake", |b| {
+        b.iter(|| step_once(&mut sim))
+    });
+    let mut sim = world(&WorldConfig::closed_loop());
+    no_sleeping(&mut sim);
+    c.bench_function("step/full_world_closed_loop_awake", |b| {
         b.iter(|| step_once(&mut sim))
     });
 }

@@ -8,7 +8,7 @@
 chauffeur_diagnostics::code_table! {
     CannotRead = "P000", Error, "The file cannot be read: missing, a folder, not UTF-8, or larger than the cap.";
     CockpitShape = "P001", Error, "Cockpit: not valid TOML, or a value of the wrong type or shape.";
-    CockpitOutOfRange = "P002", Error, "Cockpit: a number outside its accepted range, or too stiff or damped for its pedal at the 1 ms step.";
+    CockpitOutOfRange = "P002", Error, "Cockpit: a number outside its accepted range, or too stiff or damped for its pedal at the longest (2 ms) physics step.";
     CockpitField = "P003", Error, "Cockpit: a required field is missing, or a field is not one the section knows.";
     DisturbanceShape = "P010", Error, "Disturbance: not valid TOML, or a value of the wrong type or shape.";
     DisturbanceOutOfRange = "P011", Error, "Disturbance: a number outside its accepted range, or out of order with another (a sweep that ends before it starts, a point before the previous one).";

@@ -293,12 +293,18 @@ struct Road {
 
 impl Road {
     /// A track's height at distance `x` along the road (0 left, 1 right).
+    #[cfg(test)]
     fn height(&self, track: usize, x: f64) -> f64 {
         let rough: f64 = self.tracks[track]
             .iter()
             .map(|&(nf, a, ph)| a * (TAU * nf * x + ph).cos())
             .sum();
-        let mut z = rough;
+        rough + self.features_height(track, x)
+    }
+
+    /// The features' part of a track's height at distance `x`.
+    fn features_height(&self, track: usize, x: f64) -> f64 {
+        let mut z = 0.0;
         for f in &self.features {
             let on_track = match f.side {
                 Side::Both => true,
@@ -313,18 +319,90 @@ impl Road {
         z
     }
 
-    /// The four wheels' road heights at time `t`: front left, front right, rear left, rear
-    /// right.
-    fn under_wheels(&self, t: f64) -> [f64; 4] {
+    /// Where the four wheels are along the road at time `t`, m: front left, front right, rear
+    /// left, rear right.
+    fn wheel_distances(&self, t: f64) -> [f64; 4] {
         let lag = self.wheelbase_m / self.speed_mps;
         let x_front = self.speed_mps * t + self.wheelbase_m;
         let x_rear = self.speed_mps * (t - lag) + self.wheelbase_m;
-        [
-            self.height(0, x_front),
-            self.height(1, x_front),
-            self.height(0, x_rear),
-            self.height(1, x_rear),
-        ]
+        [x_front, x_front, x_rear, x_rear]
+    }
+
+    /// The four wheels' road heights at sample `k` (time `k × dt`): front left, front right,
+    /// rear left, rear right. The roughness comes from `phasors`, advanced to `k`.
+    fn under_wheels(&self, k: usize, dt: f64, phasors: &mut RoughPhasors) -> [f64; 4] {
+        let x = self.wheel_distances(k as f64 * dt);
+        phasors.advance_to(self, k, dt);
+        std::array::from_fn(|corner| {
+            let track = corner % 2;
+            phasors.rough(self, corner) + self.features_height(track, x[corner])
+        })
+    }
+}
+
+/// Samples between two exact evaluations of the roughness phasors (see [`RoughPhasors`]).
+const PHASOR_RESYNC: usize = 256;
+
+/// Each wheel's roughness harmonics as unit phasors `exp(i(2π·n·x + φ))` at one sample. The
+/// car drives at a constant speed, so every harmonic's phase grows by the same angle each
+/// sample: a phasor is advanced by one complex multiplication where a cosine was computed (the
+/// 4 × 200 cosines of a sample were 8 % of a closed-loop physics run, measured with `perf`).
+/// They are evaluated exactly every [`PHASOR_RESYNC`] samples, so rounding cannot build up
+/// (between two, the heights agree with the cosines' to about 1e-15 of the amplitude).
+#[derive(Debug, Default)]
+struct RoughPhasors {
+    /// The sample they are at; `None` before the first.
+    at: Option<usize>,
+    /// Per wheel (front left, front right, rear left, rear right), per harmonic: cos, sin.
+    z: [Vec<(f64, f64)>; 4],
+    /// Per track, per harmonic: the rotation of one sample, cos, sin.
+    step: [Vec<(f64, f64)>; 2],
+}
+
+impl RoughPhasors {
+    fn advance_to(&mut self, road: &Road, k: usize, dt: f64) {
+        let exact = match self.at {
+            Some(at) if at + 1 == k && k % PHASOR_RESYNC != 0 => false,
+            Some(at) if at == k => return,
+            _ => true,
+        };
+        if exact {
+            let x = road.wheel_distances(k as f64 * dt);
+            for (corner, z) in self.z.iter_mut().enumerate() {
+                *z = road.tracks[corner % 2]
+                    .iter()
+                    .map(|&(nf, _, ph)| {
+                        let (s, c) = (TAU * nf * x[corner] + ph).sin_cos();
+                        (c, s)
+                    })
+                    .collect();
+            }
+            for (track, step) in self.step.iter_mut().enumerate() {
+                *step = road.tracks[track]
+                    .iter()
+                    .map(|&(nf, _, _)| {
+                        let (s, c) = (TAU * nf * road.speed_mps * dt).sin_cos();
+                        (c, s)
+                    })
+                    .collect();
+            }
+        } else {
+            for (corner, z) in self.z.iter_mut().enumerate() {
+                for (z, &(rc, rs)) in z.iter_mut().zip(&self.step[corner % 2]) {
+                    *z = (z.0 * rc - z.1 * rs, z.0 * rs + z.1 * rc);
+                }
+            }
+        }
+        self.at = Some(k);
+    }
+
+    /// A wheel's roughness height at the sample the phasors are at, m.
+    fn rough(&self, road: &Road, corner: usize) -> f64 {
+        road.tracks[corner % 2]
+            .iter()
+            .zip(&self.z[corner])
+            .map(|(&(_, a, _), &(c, _))| a * c)
+            .sum()
     }
 }
 
@@ -400,6 +478,7 @@ impl Profile {
 #[derive(Debug, Default)]
 struct SampleCache {
     states: [CornerState; 4],
+    phasors: RoughPhasors,
     samples: Vec<Sample>,
 }
 
@@ -485,18 +564,24 @@ impl Disturbance {
         let mut cache = self.lock();
         while cache.samples.len() <= k {
             let next = cache.samples.len();
-            let sample = self.compute(next, &mut cache.states);
+            let cache = &mut *cache;
+            let sample = self.compute(next, &mut cache.states, &mut cache.phasors);
             cache.samples.push(sample);
         }
         cache.samples[k]
     }
 
     /// Sample `k`, given the quarter cars' states after sample `k − 1` (advanced past it).
-    fn compute(&self, k: usize, states: &mut [CornerState; 4]) -> Sample {
+    fn compute(
+        &self,
+        k: usize,
+        states: &mut [CornerState; 4],
+        phasors: &mut RoughPhasors,
+    ) -> Sample {
         let t = k as f64 * self.dt;
         let mut sample = Sample::default();
         if let Some(road) = &self.road {
-            let under = road.under_wheels(t);
+            let under = road.under_wheels(k, self.dt, phasors);
             let [fl, fr, rl, rr] = match &road.suspension {
                 None => under,
                 Some(quarter_car) => {
@@ -964,6 +1049,34 @@ pub fn load_disturbance(
 
 #[cfg(test)]
 mod tests {
+    /// The phasors give the cosines' heights, sample after sample, across resyncs and with
+    /// the road's features: within 1e-12 m over a minute of a class-C road with a pothole.
+    #[test]
+    fn the_roughness_phasors_agree_with_the_cosines() {
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../scenarios/disturbances/road_class_c.toml"),
+        )
+        .unwrap_or_default();
+        let disturbance = super::parse_disturbance("road_class_c.toml", &text, 3, 0.001)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let road = disturbance
+            .road
+            .as_ref()
+            .unwrap_or_else(|| panic!("no road"));
+        assert!(road.tracks[0].len() >= 100, "a rough road");
+        let mut phasors = super::RoughPhasors::default();
+        let mut worst: f64 = 0.0;
+        for k in 0..60_000 {
+            let under = road.under_wheels(k, 0.001, &mut phasors);
+            let x = road.wheel_distances(k as f64 * 0.001);
+            for corner in 0..4 {
+                worst = worst.max((under[corner] - road.height(corner % 2, x[corner])).abs());
+            }
+        }
+        assert!(worst < 1e-12, "{worst} m");
+    }
+
     #[test]
     fn the_docs_quote_every_range() {
         let missing = crate::location::missing_rows(

@@ -63,7 +63,7 @@ fn absurd_numbers_are_refused_with_the_field_and_its_range() {
         ("wheel", "mass_kg", "\"heavy\"", "`wheel.mass_kg` is a string, expected a number"),
         ("wheel", "mass_kg", "[1.5]", "`wheel.mass_kg` is a array, expected a number"),
         ("wheel", "viscous_friction_nms", "1e25", "`wheel.viscous_friction_nms` is 1e25, expected a damping between 0 and 50 N·m·s"),
-        ("wheel", "lock_stiffness_nm_per_rad", "60000", "`wheel.lock_stiffness_nm_per_rad` is 60000, expected at most 51338 N·m/rad for this wheel (mass_kg × rim_radius_m² = 0.0513 kg·m², over the 1 ms step squared)"),
+        ("wheel", "lock_stiffness_nm_per_rad", "60000", "`wheel.lock_stiffness_nm_per_rad` is 60000, expected at most 12834 N·m/rad for this wheel (mass_kg × rim_radius_m² = 0.0513 kg·m², over the 2 ms step squared)"),
         ("wheel", "steering_ratio", "0", "`wheel.steering_ratio` is 0, expected a ratio between 1 and 50"),
         ("pedals.accelerator", "arm_angle_rad", "1e300", "`pedals.accelerator.arm_angle_rad` is 1e300, expected an angle between -1.5 and 1.5 rad"),
         ("pedals.brake", "progressive_nm_per_rad3", "-inf", "`pedals.brake.progressive_nm_per_rad3` is -inf, expected a cubic stiffness between 0 and 1e6 N·m/rad³"),
@@ -140,18 +140,18 @@ fn hostile_files_are_refused_before_they_are_read_whole() {
 
 #[test]
 fn a_pedal_too_stiff_or_too_damped_for_its_arm_is_refused() {
-    // A light accelerator: 0.05 kg at 0.05 m, I = 1.25e-4 kg·m²: at the 1 ms step its spring
-    // may be at most 125 N·m/rad and its damping at most 0.125 N·m·s.
+    // A light accelerator: 0.05 kg at 0.05 m, I = 1.25e-4 kg·m²: at the longest (2 ms) step its
+    // spring may be at most 31.25 N·m/rad and its damping at most 0.0625 N·m·s.
     let light = bundled()
         .replacen("arm_length_m = 0.22", "arm_length_m = 0.05", 1)
         .replacen("mass_kg = 0.6", "mass_kg = 0.05", 1);
     let stiff = light.replacen("rate_nm_per_rad = 12.2", "rate_nm_per_rad = 200.0", 1);
     assert_eq!(
         parse_cockpit("car.toml", &stiff).unwrap_err().to_string(),
-        format!("car.toml:{}: error: `pedals.accelerator.rate_nm_per_rad` is 200, expected at most 125.000 N·m/rad for this pedal (its stiffness at full travel; mass_kg × arm_length_m² = 0.00013 kg·m², over the 1 ms step squared)", place("pedals.accelerator", "rate_nm_per_rad"))
+        format!("car.toml:{}: error: `pedals.accelerator.rate_nm_per_rad` is 200, expected at most 31.250 N·m/rad for this pedal (its stiffness at full travel; mass_kg × arm_length_m² = 0.00013 kg·m², over the 2 ms step squared)", place("pedals.accelerator", "rate_nm_per_rad"))
     );
     assert_eq!(
         parse_cockpit("car.toml", &light).unwrap_err().to_string(),
-        format!("car.toml:{}: error: `pedals.accelerator.damping_nms` is 0.5, expected at most 0.125 N·m·s for this pedal (its damping; mass_kg × arm_length_m² = 0.00013 kg·m², over the 1 ms step)", place("pedals.accelerator", "damping_nms"))
+        format!("car.toml:{}: error: `pedals.accelerator.damping_nms` is 0.5, expected at most 0.063 N·m·s for this pedal (its damping; mass_kg × arm_length_m² = 0.00013 kg·m², over the 2 ms step)", place("pedals.accelerator", "damping_nms"))
     );
 }

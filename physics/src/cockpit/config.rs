@@ -210,9 +210,11 @@ pub(crate) const RANGES: &[(&str, &str, Range)] = &[
 /// Every coordinate of a point in the car frame.
 const POSITION: Range = r("a coordinate", -3.0, 3.0, "m");
 
-/// The physics step the mechanisms are built for, s: the wheel's explicit torques must be
-/// stable at it.
-const STEP_S: f64 = 0.001;
+/// The longest physics step a world is built with, s ([`crate::world::WorldConfig::step_s`]):
+/// the mechanisms' explicit torques (springs, damping, the wheel's lock) must be stable at it,
+/// with a margin of two in frequency (stiffness × step² / inertia ≤ 1 where 4 diverges).
+pub const MAX_STEP_S: f64 = 0.002;
+const STEP_S: f64 = MAX_STEP_S;
 
 /// Reads one section's fields, each at most once, then refuses the ones nobody asked for.
 struct Section<'a> {
@@ -392,7 +394,7 @@ fn pedal(section: &Section<'_>, kind: PedalKind) -> Result<PedalParams, ConfigEr
     };
     // The spring and the damping are explicit torques, as the wheel's: stable only for the
     // arm's inertia about the pivot (mass_kg × arm_length_m², the pad at the arm's end) at the
-    // 1 ms step. The spring's stiffest is at full travel, with the cubic term.
+    // 2 ms step. The spring's stiffest is at full travel, with the cubic term.
     let inertia = params.mass_kg * params.arm_length_m.powi(2);
     let stiffest =
         params.rate_nm_per_rad + 3.0 * params.progressive_nm_per_rad3 * params.travel_rad.powi(2);
@@ -402,7 +404,7 @@ fn pedal(section: &Section<'_>, kind: PedalKind) -> Result<PedalParams, ConfigEr
             Code::CockpitOutOfRange,
             at,
             format!(
-                "`{}.{field}` is {value}, expected at most {most:.3} {unit} for this pedal ({what}; mass_kg × arm_length_m² = {inertia:.5} kg·m², over the 1 ms step{})",
+                "`{}.{field}` is {value}, expected at most {most:.3} {unit} for this pedal ({what}; mass_kg × arm_length_m² = {inertia:.5} kg·m², over the 2 ms step{})",
                 section.name,
                 if unit == "N·m·s" { "" } else { " squared" }
             ),
@@ -504,7 +506,7 @@ pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigErro
         steering_ratio: w.number("steering_ratio")?,
     };
     // The wheel's own torques are explicit (added each step): a damping or a lock stiffness
-    // too large for its inertia at the 1 ms step would make it diverge, so that is said here,
+    // too large for its inertia at the 2 ms step would make it diverge, so that is said here,
     // naming the value, rather than as an instability mid-run. (The rim's tube is always far
     // thinner than the rim: their ranges do not overlap.)
     let inertia = wheel.mass_kg * wheel.rim_radius_m.powi(2);
@@ -515,7 +517,7 @@ pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigErro
             Code::CockpitOutOfRange,
             at,
             format!(
-                "`wheel.viscous_friction_nms` is {}, expected at most {most_damping:.3} N·m·s for this wheel (mass_kg × rim_radius_m² = {inertia:.4} kg·m², over the 1 ms step)",
+                "`wheel.viscous_friction_nms` is {}, expected at most {most_damping:.3} N·m·s for this wheel (mass_kg × rim_radius_m² = {inertia:.4} kg·m², over the 2 ms step)",
                 wheel.viscous_friction_nms
             ),
         ));
@@ -527,7 +529,7 @@ pub fn parse_cockpit(path: &str, text: &str) -> Result<CockpitConfig, ConfigErro
             Code::CockpitOutOfRange,
             at,
             format!(
-                "`wheel.lock_stiffness_nm_per_rad` is {}, expected at most {most_stiffness:.0} N·m/rad for this wheel (mass_kg × rim_radius_m² = {inertia:.4} kg·m², over the 1 ms step squared)",
+                "`wheel.lock_stiffness_nm_per_rad` is {}, expected at most {most_stiffness:.0} N·m/rad for this wheel (mass_kg × rim_radius_m² = {inertia:.4} kg·m², over the 2 ms step squared)",
                 wheel.lock_stiffness_nm_per_rad
             ),
         ));

@@ -8,7 +8,7 @@ mod lever;
 mod pedal;
 mod wheel;
 
-pub use config::{load_cockpit, parse_cockpit, CockpitConfig, ConfigError, SeatParams};
+pub use config::{load_cockpit, parse_cockpit, CockpitConfig, ConfigError, SeatParams, MAX_STEP_S};
 pub use detent::{Handbrake, HandbrakeParams, Stalk, StalkParams};
 pub use lever::{Gate, Gear, GearLever, LeverParams};
 pub use pedal::{Pedal, PedalKind, PedalParams};

@@ -205,6 +205,23 @@ impl Default for IkConfig {
     }
 }
 
+impl IkConfig {
+    /// The settings of a limb tracking its target at the control rate (see [`track`]): the
+    /// defaults with at most [`TRACKING_MAX_ITERS`] iterations a period.
+    pub fn tracking() -> IkConfig {
+        IkConfig {
+            max_iters: TRACKING_MAX_ITERS,
+            ..IkConfig::default()
+        }
+    }
+}
+
+/// The most iterations a tracking solve makes in one control period. Its warm start is last
+/// period's solution and its target moved a few millimetres since, which a handful of
+/// iterations close; a target out of reach would otherwise take every iteration of every
+/// period, and the next period's solve goes on from where this one stopped.
+pub const TRACKING_MAX_ITERS: usize = 25;
+
 /// A solution: the chain's joint values and how far from the target they leave the tool.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IkSolution {
@@ -271,6 +288,24 @@ pub fn solve(
             }
         }
     }
+}
+
+/// Like [`solve`], from the warm start only, for a limb tracking a moving target at the
+/// control rate: its warm start is the last period's solution, a pose near the new target and
+/// not a singular one, so [`solve`]'s second attempt from mid-range would only double the work
+/// spent on a target out of reach (a foot pressing into a pad at its stop: measured, a fifth of
+/// a physics run's time went to such second attempts). A target out of reach gives the best pose
+/// found, which the next period's solve starts from.
+pub fn track(
+    kinematics: &Kinematics,
+    chain: &Chain,
+    others: &HashMap<String, f64>,
+    target: &Isometry3<f64>,
+    warm: &[f64],
+    config: &IkConfig,
+) -> Result<IkSolution, Unreachable> {
+    let base = chain.base_pose(kinematics, others);
+    solve_from(kinematics, chain, &base, target, warm, config)
 }
 
 fn solve_from(

@@ -17,7 +17,7 @@ pub use body::{
     WHEEL_GROUP,
 };
 pub use error::{FrameKind, RobotError};
-pub use ik::{solve, Chain, ChainError, IkConfig, IkSolution, Unreachable};
+pub use ik::{solve, track, Chain, ChainError, IkConfig, IkSolution, Unreachable};
 pub use kinematics::{JointKind, KinematicJoint, Kinematics};
 pub use urdf_check::{check_driver_frames, MAX_DEPTH};
 

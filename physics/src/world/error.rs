@@ -36,6 +36,10 @@ pub enum WorldErrorKind {
     /// The robot could not be put into the world (a joint to lock it does not have or that is
     /// not revolute, a tree that is not one). Details: [`WorldError::robot_error`].
     CannotSeat,
+    /// The world's step is not a number of seconds in (0, [`MAX_STEP_S`](crate::cockpit::MAX_STEP_S)]
+    /// (the longest step the cockpit's mechanisms are checked stable for), or its solver
+    /// settings are zero. Details: [`WorldError::step_s`].
+    BadStep,
     /// Two pedals held by the one foot that works both. Details: [`WorldError::limb`],
     /// [`WorldError::pedals`].
     FootOnTwoPedals,
@@ -52,6 +56,9 @@ pub struct WorldError {
 /// What each kind of error holds (what [`WorldError`]'s accessors read).
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum Detail {
+    BadStep {
+        step_s: f64,
+    },
     Unstable {
         body: String,
         time_s: f64,
@@ -111,6 +118,7 @@ impl WorldError {
             }
             Detail::Chain(ChainError::NotAbove { .. }) => WorldErrorKind::MissingJoint,
             Detail::CannotSeat { .. } => WorldErrorKind::CannotSeat,
+            Detail::BadStep { .. } => WorldErrorKind::BadStep,
             Detail::FootOnTwoPedals { .. } => WorldErrorKind::FootOnTwoPedals,
         }
     }
@@ -229,6 +237,14 @@ impl WorldError {
         }
     }
 
+    /// [`BadStep`](WorldErrorKind::BadStep): the step asked for, s.
+    pub fn step_s(&self) -> Option<f64> {
+        match &*self.detail {
+            Detail::BadStep { step_s } => Some(*step_s),
+            _ => None,
+        }
+    }
+
     /// [`FootOnTwoPedals`](WorldErrorKind::FootOnTwoPedals): the two pedals, in the order given.
     pub fn pedals(&self) -> Option<(PedalKind, PedalKind)> {
         match &*self.detail {
@@ -269,6 +285,11 @@ impl std::fmt::Display for WorldError {
             Detail::NoBodyLink { link } => write!(f, "the robot has no `{link}`"),
             Detail::Chain(error) => write!(f, "{error}"),
             Detail::CannotSeat { reason } => write!(f, "cannot seat the robot: {reason}"),
+            Detail::BadStep { step_s } => write!(
+                f,
+                "the physics step is {step_s} s, expected more than 0 and at most {} s (the longest step the cockpit's mechanisms are checked stable for), with at least one solver iteration",
+                crate::cockpit::MAX_STEP_S
+            ),
             Detail::FootOnTwoPedals {
                 limb,
                 first,

@@ -9,7 +9,7 @@
 use super::{step_toward, to_na, Detail, Limb, SeatedWorld, Side, WorldError};
 use crate::cockpit::{Pedal, PedalKind};
 use crate::robot::{
-    solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
+    solve, track, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
 };
 use rapier3d::na::{Isometry3, Translation3, UnitQuaternion, Vector3 as NaVector};
 use rapier3d::prelude::*;
@@ -231,7 +231,7 @@ impl SeatedWorld {
     pub fn control_feet(&mut self, period_s: f64) -> f64 {
         let config = IkConfig {
             orientation_weight: FOOT_ORIENTATION_WEIGHT,
-            ..IkConfig::default()
+            ..IkConfig::tracking()
         };
         let mut worst: f64 = 0.0;
         let mut targets = HashMap::new();
@@ -303,7 +303,7 @@ impl SeatedWorld {
                 sole.rotation.slerp(&goal.rotation, fraction),
             );
             let target = self.pelvis_iso.inverse() * target_car;
-            let solution = match solve(
+            let solution = match track(
                 &self.kinematics,
                 &foot.chain,
                 &self.posture,

@@ -16,7 +16,7 @@ use super::{
 };
 use crate::cockpit::CockpitConfig;
 use crate::robot::{
-    solve, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
+    solve, track, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
 };
 use rapier3d::na::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as NaVector};
 use rapier3d::prelude::*;
@@ -386,10 +386,10 @@ impl SeatedWorld {
     /// (0 when no hand has a target). A target out of reach sends the hand to the best pose
     /// within the joint limits. Call at the control rate.
     pub fn control_hands(&mut self, period_s: f64) -> f64 {
-        let point_ik = IkConfig::default();
+        let point_ik = IkConfig::tracking();
         let pose_ik = IkConfig {
             orientation_weight: HAND_ORIENTATION_WEIGHT,
-            ..IkConfig::default()
+            ..IkConfig::tracking()
         };
         let mut worst: f64 = 0.0;
         let mut targets = HashMap::new();
@@ -427,7 +427,7 @@ impl SeatedWorld {
             // from the start sends them to their targets exactly.
             target_car.translation.vector += hand.bias;
             let target = self.pelvis_iso.inverse() * target_car;
-            let solution = match solve(
+            let solution = match track(
                 &self.kinematics,
                 &hand.chain,
                 &self.posture,

@@ -56,10 +56,6 @@ pub use hands::{HandTarget, Reach};
 pub use limb::{Limb, Side};
 pub use reading::{impulse_joint_force, substep_dt, substeps};
 
-/// The length of a physics step, s (1 kHz: what the robot's motor gains and the mechanisms'
-/// stiffnesses are tuned for).
-pub const STEP_S: f64 = 0.001;
-
 /// A grasp that broke.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Slip {
@@ -174,7 +170,13 @@ impl SeatedWorld {
         kinematics: &Kinematics,
         config: &WorldConfig,
     ) -> Result<SeatedWorld, WorldError> {
-        let dt = STEP_S;
+        let dt = config.step_s;
+        if !(dt > 0.0 && dt <= crate::cockpit::MAX_STEP_S)
+            || config.solver_iterations == 0
+            || config.pgs_iterations == 0
+        {
+            return Err(WorldError::new(Detail::BadStep { step_s: dt }));
+        }
         let mut world = PhysicsWorld::new();
         world.gravity = car_frame::STANDARD_GRAVITY;
         world.integration_parameters.dt = dt as Real;
@@ -192,7 +194,8 @@ impl SeatedWorld {
             Vector::new(px as Real, py as Real, pz as Real),
             Rotation::from_rotation_z(cockpit.seat.yaw_deg.to_radians() as Real),
         );
-        world.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
+        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        world.integration_parameters.num_internal_pgs_iterations = config.pgs_iterations;
         let locked: HashMap<String, f64> = if config.lock_torso {
             TORSO_JOINTS.iter().map(|j| (j.to_string(), 0.0)).collect()
         } else {
