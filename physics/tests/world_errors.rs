@@ -306,3 +306,49 @@ fn a_robot_without_a_limb_the_cockpit_needs_is_an_error_naming_it() {
     assert_eq!(error.link(), Some("left_sole_link"));
     assert_eq!(error.to_string(), "no link `left_sole_link` in the robot");
 }
+
+#[test]
+fn a_step_out_of_range_or_no_solver_iteration_is_refused_before_anything_is_built() {
+    let cockpit = compact_car();
+    let (robot, kinematics) = reemc();
+    let cases = [
+        (f64::NAN, 1, 2),
+        (0.0, 1, 2),
+        (-0.001, 1, 2),
+        (0.0021, 1, 2),
+        (1e300, 1, 2),
+        (f64::INFINITY, 1, 2),
+        (0.002, 0, 2),
+        (0.002, 1, 0),
+    ];
+    for (step_s, solver_iterations, pgs_iterations) in cases {
+        let config = WorldConfig {
+            step_s,
+            solver_iterations,
+            pgs_iterations,
+            ..WorldConfig::default()
+        };
+        let error = match SeatedWorld::new(&cockpit, &robot, &kinematics, &config) {
+            Ok(_) => panic!("{step_s} s, {solver_iterations}, {pgs_iterations}: accepted"),
+            Err(error) => error,
+        };
+        assert_eq!(error.kind(), WorldErrorKind::BadStep);
+        assert_eq!(error.step_s().map(f64::to_bits), Some(step_s.to_bits()));
+        let message = if step_s == 0.002 {
+            format!("the physics step has {solver_iterations} solver iterations and {pgs_iterations} Gauss–Seidel passes per substep, expected at least 1 of each")
+        } else {
+            format!("the physics step is {step_s} s, expected more than 0 and at most 0.002 s (the longest step the cockpit's mechanisms are checked stable for)")
+        };
+        assert_eq!(error.to_string(), message);
+    }
+    // The longest step is accepted, and the closed loop's settings are.
+    for config in [
+        WorldConfig {
+            step_s: 0.002,
+            ..WorldConfig::default()
+        },
+        WorldConfig::closed_loop(),
+    ] {
+        assert!(SeatedWorld::new(&cockpit, &robot, &kinematics, &config).is_ok());
+    }
+}

@@ -36,9 +36,10 @@ pub enum WorldErrorKind {
     /// The robot could not be put into the world (a joint to lock it does not have or that is
     /// not revolute, a tree that is not one). Details: [`WorldError::robot_error`].
     CannotSeat,
-    /// The world's step is not a number of seconds in (0, [`MAX_STEP_S`](crate::cockpit::MAX_STEP_S)]
-    /// (the longest step the cockpit's mechanisms are checked stable for), or its solver
-    /// settings are zero. Details: [`WorldError::step_s`].
+    /// The world's step is not a number of seconds in
+    /// (0, [`MAX_STEP_S`](crate::cockpit::MAX_STEP_S)] (the longest step the cockpit's
+    /// mechanisms are checked stable for), or its solver iterations or Gauss–Seidel passes are
+    /// zero. Details: [`WorldError::step_s`].
     BadStep,
     /// Two pedals held by the one foot that works both. Details: [`WorldError::limb`],
     /// [`WorldError::pedals`].
@@ -58,6 +59,8 @@ pub struct WorldError {
 pub(super) enum Detail {
     BadStep {
         step_s: f64,
+        solver_iterations: usize,
+        pgs_iterations: usize,
     },
     Unstable {
         body: String,
@@ -240,7 +243,7 @@ impl WorldError {
     /// [`BadStep`](WorldErrorKind::BadStep): the step asked for, s.
     pub fn step_s(&self) -> Option<f64> {
         match &*self.detail {
-            Detail::BadStep { step_s } => Some(*step_s),
+            Detail::BadStep { step_s, .. } => Some(*step_s),
             _ => None,
         }
     }
@@ -285,11 +288,24 @@ impl std::fmt::Display for WorldError {
             Detail::NoBodyLink { link } => write!(f, "the robot has no `{link}`"),
             Detail::Chain(error) => write!(f, "{error}"),
             Detail::CannotSeat { reason } => write!(f, "cannot seat the robot: {reason}"),
-            Detail::BadStep { step_s } => write!(
-                f,
-                "the physics step is {step_s} s, expected more than 0 and at most {} s (the longest step the cockpit's mechanisms are checked stable for), with at least one solver iteration",
-                crate::cockpit::MAX_STEP_S
-            ),
+            Detail::BadStep {
+                step_s,
+                solver_iterations,
+                pgs_iterations,
+            } => {
+                if !(*step_s > 0.0 && *step_s <= crate::cockpit::MAX_STEP_S) {
+                    write!(
+                        f,
+                        "the physics step is {step_s} s, expected more than 0 and at most {} s (the longest step the cockpit's mechanisms are checked stable for)",
+                        crate::cockpit::MAX_STEP_S
+                    )
+                } else {
+                    write!(
+                        f,
+                        "the physics step has {solver_iterations} solver iterations and {pgs_iterations} Gauss–Seidel passes per substep, expected at least 1 of each"
+                    )
+                }
+            }
             Detail::FootOnTwoPedals {
                 limb,
                 first,

@@ -175,7 +175,11 @@ impl SeatedWorld {
             || config.solver_iterations == 0
             || config.pgs_iterations == 0
         {
-            return Err(WorldError::new(Detail::BadStep { step_s: dt }));
+            return Err(WorldError::new(Detail::BadStep {
+                step_s: dt,
+                solver_iterations: config.solver_iterations,
+                pgs_iterations: config.pgs_iterations,
+            }));
         }
         let mut world = PhysicsWorld::new();
         world.gravity = car_frame::STANDARD_GRAVITY;
