@@ -10,7 +10,7 @@
 use crate::output::Failure;
 use chauffeur_harness::progress::{PlainLines, ProgressBar, RunProgress};
 use chauffeur_harness::run::RunFailure;
-use chauffeur_harness::scenario::{NamedDisturbance, DISTURBANCE_STEP_S};
+use chauffeur_harness::scenario::{too_short, NamedDisturbance, DISTURBANCE_STEP_S};
 use chauffeur_harness::{load_scenario, run_with, PlantKind, PolicyKind, RunOptions, Trace};
 use chauffeur_interpreter::Timing;
 use chauffeur_physics::disturbance::load_disturbance;
@@ -51,6 +51,13 @@ pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
     if let Some(path) = &flags.disturbance {
         let disturbance = load_disturbance(path, scenario.seed, DISTURBANCE_STEP_S)
             .map_err(|e| Failure::Diagnostic(e.render()))?;
+        if let Some(why) = too_short(&disturbance, scenario.stop_after_s) {
+            return Err(Failure::Message(format!(
+                "--disturbance {}: {why}; give it `duration_s = {}` or more",
+                path.display(),
+                scenario.stop_after_s
+            )));
+        }
         scenario.disturbance = Some(NamedDisturbance {
             path: path.clone(),
             disturbance,

@@ -209,6 +209,21 @@ fn the_plant_and_disturbance_flags_replace_the_scenarios_and_bad_ones_stop_befor
         "{}",
         text(&out.stderr)
     );
+    // A disturbance that ends before the scenario's `stop_after_s` (8 s against 600 s): exit 1
+    // before the run, naming both.
+    let out = chauffeur(&[
+        "run",
+        "scenarios/runs/start_off.toml",
+        "--disturbance",
+        "scenarios/disturbances/pothole.toml",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("--disturbance scenarios/disturbances/pothole.toml: the disturbance lasts 8 s (its `duration_s`), less than the scenario's `stop_after_s` (600 s); give it `duration_s = 600` or more"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
     // Not a plant: bad usage.
     let out = chauffeur(&["run", "scenarios/runs/start_off.toml", "--plant", "rapier"]);
     assert_eq!(out.status.code(), Some(2));

@@ -15,6 +15,7 @@ chauffeur_diagnostics::code_table! {
     ScenarioOutOfRange = "H002", Error, "A number is not finite or is outside its accepted range (`seed`, `stop_after_s`, `at_s`), or the `at_s` of the commands decrease.";
     ScenarioUnknownValue = "H003", Error, "A `policy`, `timing` or `plant` that is not one of the accepted words.";
     ScenarioSystem = "H005", Error, "The system the scenario names has no bindings (a run needs to know what its terminals do).";
+    DisturbanceTooShort = "H007", Error, "The disturbance lasts less than the scenario's `stop_after_s`: past its end the car body would hold its last sample instead of driving on.";
     PlantCannotTake = "H006", Error, "The plant cannot take the cockpit as it is (the kinematic plant has one arm for the three pedals).";
     UnknownCommand = "H010", Error, "A command (in `[[command]]` or in the stream) that the system does not have.";
     EmptyCommands = "H011", Error, "No command to run: an empty `[[command]]` list or a stream with none.";

@@ -61,6 +61,13 @@ pub const FOOT_LIMITS: LimbLimits = LimbLimits {
 /// each control period, and the largest bias, rad (5°).
 const WHEEL_INTEGRAL: f64 = 0.1;
 const WHEEL_BIAS_MAX_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+/// The share of the grip's strength a hand may push a held lever, stalk or handbrake with
+/// ([`Plant::push_force_limit_n`]): 100 N at REEM-C's 150 N grip, a margin of 1.5 before the
+/// grasp slips. A lane change's largest pushes at the knob were 57 and 99 N (the lever into
+/// neutral and into second, measured from its trace) and its stalk's 53 N, so the limit only
+/// trims peaks; a real gearshift needs a few tens of newtons at the knob in the gate.
+const PUSH_FORCE_OF_GRIP: f64 = 2.0 / 3.0;
+
 /// How many control periods ahead of the hands' points on the rim the hands are sent while
 /// they turn the wheel (see [`PhysicsPlant::update_wheel_bias`]).
 const WHEEL_LEAD_PERIODS: f64 = 1.0;
@@ -154,6 +161,8 @@ pub struct PhysicsPlant {
     limbs: [LimbRecord; 4],
     /// Set once a step went unstable: the world is not stepped again.
     broken: Option<String>,
+    /// The force a hand may push a held mechanism with, N (see [`PUSH_FORCE_OF_GRIP`]).
+    push_force_limit_n: f64,
     /// How far along the rim past their commanded points the hands on the wheel are sent, rad
     /// (see [`PhysicsPlant::update_wheel_bias`]).
     wheel_bias_rad: f64,
@@ -246,6 +255,7 @@ impl PhysicsPlant {
                 reference_bias: (0.0, 0.0),
             }),
             broken: None,
+            push_force_limit_n: PUSH_FORCE_OF_GRIP * config.world.grip_strength_n,
             wheel_bias_rad: 0.0,
             wheel_lead_rad: 0.0,
             advance_squeeze_n: None,
@@ -598,6 +608,10 @@ impl Plant for PhysicsPlant {
 
     fn squeeze_force_n(&self) -> Option<f64> {
         self.advance_squeeze_n
+    }
+
+    fn push_force_limit_n(&self) -> f64 {
+        self.push_force_limit_n
     }
 
     fn controls(&self) -> ControlReading {

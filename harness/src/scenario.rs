@@ -166,6 +166,17 @@ impl Scenario {
     }
 }
 
+/// Why a disturbance cannot drive a run that may last `stop_after_s`: it ends before then (a
+/// run never reads past its disturbance's end; the car body would hold its last sample).
+pub fn too_short(disturbance: &Disturbance, stop_after_s: f64) -> Option<String> {
+    (disturbance.duration_s() + 1e-9 < stop_after_s).then(|| {
+        format!(
+            "the disturbance lasts {} s (its `duration_s`), less than the scenario's `stop_after_s` ({stop_after_s} s)",
+            disturbance.duration_s()
+        )
+    })
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
@@ -314,6 +325,14 @@ pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioError
                 DISTURBANCE_STEP_S,
             )
             .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+            if let Some(why) = too_short(&disturbance, stop_after_s) {
+                return Err(here(error(
+                    Code::DisturbanceTooShort,
+                    span(name),
+                    why,
+                    format!("give the disturbance `duration_s = {stop_after_s}` or more, or the scenario a shorter `stop_after_s`"),
+                )));
+            }
             Some(NamedDisturbance {
                 path: disturbance_path,
                 disturbance,

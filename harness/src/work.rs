@@ -128,6 +128,10 @@ impl<P: Plant + ?Sized> Plant for CountingPlant<'_, P> {
         self.inner.squeeze_force_n()
     }
 
+    fn push_force_limit_n(&self) -> f64 {
+        self.inner.push_force_limit_n()
+    }
+
     fn time_s(&self) -> f64 {
         self.read();
         self.inner.time_s()

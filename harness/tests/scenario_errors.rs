@@ -242,6 +242,11 @@ fn hostile_scenarios_get_their_exact_header() {
         ),
         (
             "seed",
+            format!("seed = 1\ndisturbance = \"{s}/disturbances/pothole.toml\""),
+            "s.toml:4:15: error: the disturbance lasts 8 s (its `duration_s`), less than the scenario's `stop_after_s` (120 s) [H007]".into(),
+        ),
+        (
+            "seed",
             format!("seed = 1\nstream = \"{s}/streams/parking.txt\""),
             "s.toml:4:10: error: both `stream` and `[[command]]` are given [H001]".into(),
         ),

@@ -970,3 +970,140 @@ fn a_limb_limit_of_zero_or_nan_is_refused_before_anything_runs() {
         );
     }
 }
+
+/// A kinematic plant whose hand on the gear lever feels `force_n` until `until_s` (a lever that
+/// will not give way), with a push limit of 100 N.
+struct StiffLever {
+    plant: KinematicPlant,
+    force_n: f64,
+    until_s: f64,
+}
+
+impl Plant for StiffLever {
+    fn push_force_limit_n(&self) -> f64 {
+        100.0
+    }
+    fn time_s(&self) -> f64 {
+        self.plant.time_s()
+    }
+    fn geometry(&self) -> &CockpitGeometry {
+        self.plant.geometry()
+    }
+    fn limb(&self, limb: Limb) -> LimbState {
+        self.plant.limb(limb)
+    }
+    fn limits(&self, limb: Limb) -> LimbLimits {
+        self.plant.limits(limb)
+    }
+    fn grasp(&self, limb: Limb) -> Grasp {
+        self.plant.grasp(limb)
+    }
+    fn contact_force_n(&self, limb: Limb) -> f64 {
+        let on_lever = self.plant.grasp(limb).control() == Some(Control::GearLever);
+        if on_lever && self.plant.time_s() < self.until_s {
+            self.force_n
+        } else {
+            self.plant.contact_force_n(limb)
+        }
+    }
+    fn controls(&self) -> ControlReading {
+        self.plant.controls()
+    }
+    fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
+        self.plant.grab_site(control, grip)
+    }
+    fn command(&mut self, limb: Limb, command: LimbCommand) {
+        self.plant.command(limb, command)
+    }
+    fn request_grasp(
+        &mut self,
+        limb: Limb,
+        control: Control,
+        grip: &Grip,
+    ) -> Result<(), GraspRefusal> {
+        self.plant.request_grasp(limb, control, grip)
+    }
+    fn release(&mut self, limb: Limb) {
+        self.plant.release(limb)
+    }
+    fn advance(&mut self, dt_s: f64) -> Vec<PlantEvent> {
+        self.plant.advance(dt_s)
+    }
+}
+
+#[test]
+fn a_lever_pushed_past_the_force_limit_waits_and_times_out_if_it_never_gives_way() {
+    let (_, bindings) = load();
+    let plan = plan(
+        &bindings,
+        None,
+        &[
+            "clutch.LFC",
+            "clutch.CDN",
+            "lever.PLV",
+            "lever.X12",
+            "lever.NF",
+        ],
+    );
+    let lever_span = |report: &chauffeur_interpreter::ExecReport, name: &str| {
+        report
+            .executed
+            .iter()
+            .find(|u| u.action == name)
+            .map(|u| (u.start_s, u.end_s))
+    };
+    // Free: the lever goes across and into first.
+    let mut free = StiffLever {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        force_n: 0.0,
+        until_s: 0.0,
+    };
+    let report = run(&plan, &bindings, &mut free, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    let (start, end) = lever_span(&report, "lever.X12").unwrap_or_else(|| panic!("X12 ran"));
+    // Held back at 150 N for the first 0.3 s of the move across: it waits, then goes on, and
+    // ends that much later.
+    let mut held = StiffLever {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        force_n: 150.0,
+        until_s: start + 0.3,
+    };
+    let report = run(&plan, &bindings, &mut held, Timing::Async);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert_eq!(held.plant.controls().lever.gear, Gear::First);
+    let (held_start, held_end) =
+        lever_span(&report, "lever.X12").unwrap_or_else(|| panic!("X12 ran"));
+    assert!(
+        (held_start - start).abs() < 1e-9,
+        "{held_start} against {start}"
+    );
+    let delay = (held_end - held_start) - (end - start);
+    assert!(
+        (delay - 0.3).abs() <= 0.011,
+        "waited {delay} s, expected 0.3 ± 0.01"
+    );
+    // At 150 N for good, the lever never leaves neutral's gate and the move times out.
+    let mut stuck = StiffLever {
+        plant: KinematicPlant::new(KinematicConfig::default()),
+        force_n: 150.0,
+        until_s: f64::INFINITY,
+    };
+    let report = run(&plan, &bindings, &mut stuck, Timing::Async);
+    let [fault] = report.faults.as_slice() else {
+        panic!("{:?}", report.faults)
+    };
+    assert!(
+        matches!(
+            fault.kind,
+            FaultKind::MotionTimeout {
+                limb: Limb::RightHand,
+                mismatch: Mismatch::Gear { .. }
+            }
+        ),
+        "{fault:?}"
+    );
+    assert_eq!(fault.action, "lever.PLV".replace("PLV", "X12"));
+    // Pushed against nothing, the lever was not moved (no command past where it was sent).
+    let lever = stuck.plant.controls().lever;
+    assert_eq!(lever.gear, Gear::Neutral);
+}

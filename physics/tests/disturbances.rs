@@ -28,7 +28,7 @@ fn same_seed_same_disturbance_bit_for_bit() {
     assert_eq!(bits(&a), bits(&b));
     let c = load_disturbance(&file("road_class_c.toml"), 8, 0.001).unwrap();
     assert_ne!(bits(&a), bits(&c), "another seed must give another road");
-    assert_eq!(a.samples().len(), 20_001);
+    assert_eq!(a.samples().len(), 600_001);
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! button as it is: without it the ratchet stops the lever and the motion times out).
 
 use super::fault::{FaultKind, Mismatch};
-use super::module::{require_holding, Status, TIMEOUT_MARGIN_S};
+use super::module::{require_holding, ReferenceClock, Status, TIMEOUT_MARGIN_S};
 use super::trajectory::{min_duration_s, Quintic};
 use crate::action::{Control, HandbrakeMove, Limb};
 use crate::plant::{ControlReference, LimbCommand, Plant};
@@ -15,6 +15,7 @@ pub struct HandbrakeWork {
     motion: HandbrakeMove,
     reference: Quintic,
     button: bool,
+    clock: ReferenceClock,
 }
 
 impl HandbrakeWork {
@@ -41,6 +42,7 @@ impl HandbrakeWork {
             motion,
             reference: Quintic::rest_to_rest(from, goal, duration_s),
             button,
+            clock: ReferenceClock::default(),
         })
     }
 
@@ -76,7 +78,7 @@ impl HandbrakeWork {
             return Status::Failed(fault);
         }
         let unfinished = self.finished(plant);
-        if elapsed_s + 1e-9 >= self.planned_s() && unfinished.is_none() {
+        if self.clock.progress_s() + 1e-9 >= self.planned_s() && unfinished.is_none() {
             return Status::Done;
         }
         if let (true, Some(mismatch)) =
@@ -87,7 +89,7 @@ impl HandbrakeWork {
                 mismatch,
             });
         }
-        let angle_rad = self.reference.at(elapsed_s + dt_s).p;
+        let angle_rad = self.reference.at(self.clock.tick(plant, self.limb, dt_s)).p;
         plant.command(
             self.limb,
             LimbCommand::Control(ControlReference::Handbrake {

@@ -5,7 +5,7 @@
 //! angle of it) with the gear the model expects engaged.
 
 use super::fault::{FaultKind, Mismatch};
-use super::module::{require_holding, Status, TIMEOUT_MARGIN_S};
+use super::module::{require_holding, ReferenceClock, Status, TIMEOUT_MARGIN_S};
 use super::trajectory::{min_duration_s, Quintic};
 use crate::action::{Control, Gear, LeverMove, Limb};
 use crate::plant::{ControlReference, LimbCommand, Plant};
@@ -25,6 +25,7 @@ pub struct LeverShift {
     gear: Gear,
     detent_rad: f64,
     planned_s: f64,
+    clock: ReferenceClock,
 }
 
 impl LeverShift {
@@ -87,6 +88,7 @@ impl LeverShift {
             gear: g.gear_at(goal.0, goal.1),
             detent_rad: 0.1 * b,
             planned_s: total * scale,
+            clock: ReferenceClock::default(),
         })
     }
 
@@ -114,7 +116,8 @@ impl LeverShift {
         let lever = plant.controls().lever;
         let in_detent = (lever.shift_rad - self.goal.1).abs() <= self.detent_rad
             && (lever.select_rad - self.goal.0).abs() <= plant.geometry().gate_width_rad();
-        if elapsed_s + 1e-9 >= self.planned_s && in_detent && lever.gear == self.gear {
+        if self.clock.progress_s() + 1e-9 >= self.planned_s && in_detent && lever.gear == self.gear
+        {
             return Status::Done;
         }
         if elapsed_s > self.planned_s + TIMEOUT_MARGIN_S {
@@ -126,7 +129,8 @@ impl LeverShift {
                 },
             });
         }
-        let (select_rad, shift_rad) = self.reference(elapsed_s + dt_s);
+        let along_s = self.clock.tick(plant, self.limb, dt_s);
+        let (select_rad, shift_rad) = self.reference(along_s);
         plant.command(
             self.limb,
             LimbCommand::Control(ControlReference::Lever {

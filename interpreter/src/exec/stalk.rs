@@ -2,7 +2,7 @@
 //! reference; done when the stalk sits in that detent.
 
 use super::fault::{FaultKind, Mismatch};
-use super::module::{require_holding, Status, TIMEOUT_MARGIN_S};
+use super::module::{require_holding, ReferenceClock, Status, TIMEOUT_MARGIN_S};
 use super::trajectory::{min_duration_s, Quintic};
 use crate::action::{Control, Limb, StalkPosition};
 use crate::plant::{ControlReference, LimbCommand, Plant};
@@ -13,6 +13,7 @@ pub struct StalkMove {
     limb: Limb,
     to: StalkPosition,
     reference: Quintic,
+    clock: ReferenceClock,
 }
 
 impl StalkMove {
@@ -33,6 +34,7 @@ impl StalkMove {
             limb,
             to,
             reference: Quintic::rest_to_rest(from, goal, duration_s),
+            clock: ReferenceClock::default(),
         })
     }
 
@@ -47,7 +49,7 @@ impl StalkMove {
             return Status::Failed(fault);
         }
         let detent = plant.controls().stalk;
-        if elapsed_s + 1e-9 >= self.planned_s() && detent == Some(self.to) {
+        if self.clock.progress_s() + 1e-9 >= self.planned_s() && detent == Some(self.to) {
             return Status::Done;
         }
         if elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S {
@@ -59,7 +61,7 @@ impl StalkMove {
                 },
             });
         }
-        let angle = self.reference.at(elapsed_s + dt_s).p;
+        let angle = self.reference.at(self.clock.tick(plant, self.limb, dt_s)).p;
         plant.command(
             self.limb,
             LimbCommand::Control(ControlReference::Stalk(angle)),

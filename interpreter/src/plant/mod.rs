@@ -222,6 +222,13 @@ pub trait Plant {
         Tolerances::default()
     }
 
+    /// The force a hand may push a held lever, stalk or handbrake with, N: above it, the
+    /// motion's reference waits where it is (see the execution modules) rather than drag the
+    /// hand on until its grip slips. Unbounded on a plant that cannot slip.
+    fn push_force_limit_n(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// Simulated time, s.
     fn time_s(&self) -> f64;
 
