@@ -13,6 +13,7 @@ mod output;
 mod run;
 mod sim;
 mod states;
+mod sweep;
 mod verify;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -174,6 +175,12 @@ enum Command {
         /// model-against-plant comparison), signals.csv (100 Hz).
         #[arg(long, value_name = "DIR")]
         trace: Option<PathBuf>,
+    },
+    /// Robustness sweeps: scenarios × policies × disturbances × amplitude scales × seeds,
+    /// run in parallel and resumably (`run`), shards joined (`merge`), reported (`report`).
+    Sweep {
+        #[command(subcommand)]
+        action: sweep::SweepCommand,
     },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     ///
@@ -372,6 +379,7 @@ fn main() -> ExitCode {
                 trace,
             },
         ),
+        Command::Sweep { action } => sweep::run(action),
         Command::States {
             file,
             max,

@@ -19,7 +19,9 @@
 //! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz) and the
 //!   [`TracedPlant`] seam through which a plant gives its signal columns;
 //! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
-//! - [`work`]: the controller cycle's work, counted per control period.
+//! - [`work`]: the controller cycle's work, counted per control period;
+//! - [`sweep`]: robustness sweeps — the sweep file, its grid and shards, the parallel,
+//!   resumable runs into `runs.csv`, the merge of shards and the report (`chauffeur sweep`).
 //!
 //! Not here: grammars and mechanisms. The harness parses no grammar and simulates no
 //! mechanism itself: those are the grammar, interpreter and physics crates'.
@@ -34,6 +36,7 @@ pub mod progress;
 pub mod run;
 pub mod scenario;
 pub mod streams;
+pub mod sweep;
 pub mod trace;
 pub mod work;
 

@@ -1,0 +1,202 @@
+//! One row of `runs.csv`: a run's axis values and every figure of its `chauffeur run`
+//! summary, in fixed columns.
+//!
+//! The columns are the grid's axes (`index`, `scenario`, `policy`, `disturbance`,
+//! `amplitude_scale`, `seed`), then the summary's fields as `chauffeur run --no-wall-time`
+//! writes them (nested ones as `controller_cycle_max_work.reactions`; the summary's own
+//! `scenario`, `policy` and `seed` are the axes' and not repeated), then `fault`: the run's
+//! faults in words, or why it has no summary. A run that could not start has `end = error`, one
+//! that panicked `end = panic`; their figures are empty. The wall-clock figures are left out so
+//! the same sweep gives the same bytes (the sweep's wall time is its own line, not a row's).
+//!
+//! Not here: running (`super::runner`) or the file (`super::output`).
+
+use super::file::SweepFile;
+use super::grid::RunPoint;
+use crate::run::Summary;
+
+/// The axis columns, first in every row.
+pub const AXIS_COLUMNS: [&str; 6] = [
+    "index",
+    "scenario",
+    "policy",
+    "disturbance",
+    "amplitude_scale",
+    "seed",
+];
+
+/// The summary's columns, in the order `chauffeur run` writes them (a test holds this to the
+/// [`Summary`] type: a new field fails it until it is added here).
+pub const SUMMARY_COLUMNS: [&str; 34] = [
+    "plant",
+    "timing",
+    "success",
+    "end",
+    "sim_s",
+    "commands",
+    "arrived",
+    "ignored",
+    "completed",
+    "faults",
+    "regrabs",
+    "comparisons",
+    "actions",
+    "turns",
+    "group_turns",
+    "wheel_max_tracking_error_deg",
+    "wheel_rms_error_deg",
+    "max_arc_progress_difference_deg",
+    "max_rim_slip_deg",
+    "max_grip_force_n",
+    "max_squeeze_force_n",
+    "slips",
+    "max_latency_first_motion_s",
+    "max_latency_done_s",
+    "controller_cycle_max_work.reactions",
+    "controller_cycle_max_work.components_dispatched",
+    "controller_cycle_max_work.terminals_emitted",
+    "controller_cycle_max_work.units_scheduled",
+    "controller_cycle_max_work.executor_rounds",
+    "controller_cycle_max_work.modules_started",
+    "controller_cycle_max_work.modules_stepped",
+    "controller_cycle_max_work.comparisons",
+    "controller_cycle_max_work.plant_reads",
+    "controller_cycle_max_work.plant_commands",
+];
+
+/// The summary fields that repeat an axis, not written twice.
+const AXIS_IN_SUMMARY: [&str; 3] = ["scenario", "policy", "seed"];
+
+/// Every column of `runs.csv`, in order.
+pub fn columns() -> Vec<&'static str> {
+    AXIS_COLUMNS
+        .iter()
+        .chain(SUMMARY_COLUMNS.iter())
+        .chain(["min_joint_margin_rad", "fault"].iter())
+        .copied()
+        .collect()
+}
+
+/// The column `name`'s place in a row.
+pub fn column(name: &str) -> Option<usize> {
+    columns().iter().position(|c| *c == name)
+}
+
+/// How a run ended without a summary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoSummary {
+    /// It could not start (the generator or the executor refused its settings, or its files
+    /// changed since the sweep was loaded).
+    Error,
+    /// It panicked (a bug: the sweep goes on, the row keeps the message).
+    Panic,
+}
+
+impl NoSummary {
+    /// The `end` column's word.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NoSummary::Error => "error",
+            NoSummary::Panic => "panic",
+        }
+    }
+}
+
+/// A number as the row writes it: shortest round-trip form, `-0` as `0`.
+pub fn number(value: f64) -> String {
+    if value == 0.0 {
+        "0".into()
+    } else {
+        format!("{value}")
+    }
+}
+
+fn axis_fields(sweep: &SweepFile, point: &RunPoint) -> Vec<String> {
+    vec![
+        point.index.to_string(),
+        sweep.scenarios[point.scenario].written.clone(),
+        point.policy.as_str().to_string(),
+        sweep.disturbances[point.disturbance].written().to_string(),
+        number(point.amplitude_scale(sweep)),
+        point.seed.to_string(),
+    ]
+}
+
+/// The summary's fields by flattened name (objects as `outer.inner`), JSON's `null` as "".
+fn flattened(value: &serde_json::Value, prefix: &str, into: &mut Vec<(String, String)>) {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (key, inner) in map {
+                let name = if prefix.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{prefix}.{key}")
+                };
+                flattened(inner, &name, into);
+            }
+        }
+        serde_json::Value::Null => into.push((prefix.to_string(), String::new())),
+        serde_json::Value::String(s) => into.push((prefix.to_string(), s.clone())),
+        serde_json::Value::Number(n) => into.push((
+            prefix.to_string(),
+            n.as_f64()
+                .filter(|_| n.is_f64())
+                .map_or_else(|| n.to_string(), number),
+        )),
+        other => into.push((prefix.to_string(), other.to_string())),
+    }
+}
+
+/// A summary's fields, flattened, without the axes it repeats.
+pub fn summary_fields(summary: &Summary) -> Vec<(String, String)> {
+    let mut fields = Vec::new();
+    // A `Summary` is plain data: serialising it cannot fail (the fallback is an empty row).
+    if let Ok(value) = serde_json::to_value(summary) {
+        flattened(&value, "", &mut fields);
+    }
+    fields.retain(|(name, _)| !AXIS_IN_SUMMARY.contains(&name.as_str()));
+    fields
+}
+
+/// The row of a run that gave a summary (`faults`: its faults in words).
+pub fn summary_row(
+    sweep: &SweepFile,
+    point: &RunPoint,
+    summary: &Summary,
+    faults: &[String],
+) -> Vec<String> {
+    let fields = summary_fields(summary);
+    let value = |name: &str| {
+        fields
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or_else(String::new, |(_, v)| v.clone())
+    };
+    let mut row = axis_fields(sweep, point);
+    row.extend(SUMMARY_COLUMNS.iter().map(|c| value(c)));
+    row.push(value("min_joint_margin_rad"));
+    row.push(faults.join("; "));
+    row
+}
+
+/// The row of a run without a summary: its axes, the plant, `end`, `success = false` and why.
+pub fn failed_row(
+    sweep: &SweepFile,
+    point: &RunPoint,
+    plant: &str,
+    end: NoSummary,
+    why: &str,
+) -> Vec<String> {
+    let mut row = axis_fields(sweep, point);
+    for column in SUMMARY_COLUMNS {
+        row.push(match column {
+            "plant" => plant.to_string(),
+            "success" => "false".to_string(),
+            "end" => end.as_str().to_string(),
+            _ => String::new(),
+        });
+    }
+    row.push(String::new());
+    row.push(why.to_string());
+    row
+}
