@@ -604,6 +604,23 @@ fn runs_that_time_out_or_cannot_start_are_rows_and_the_sweep_goes_on() {
 }
 
 #[test]
+fn shard_specs_that_are_not_a_share_are_usage_errors() {
+    for (spec, said) in [
+        (
+            "3/2",
+            "shard `3/2`: INDEX is 3, expected 0 to 1 (shards are numbered from 0)",
+        ),
+        ("0/0", "shard `0/0`: COUNT is 0, expected 1 to 1000000"),
+        ("1", "`1` is not a shard: expected INDEX/COUNT"),
+        ("a/2", "`a/2` is not a shard: expected INDEX/COUNT"),
+    ] {
+        let error = spec.parse::<Shard>().expect_err(spec);
+        assert!(error.starts_with(said), "{spec}: {error}");
+    }
+    assert_eq!("2/3".parse::<Shard>(), Ok(Shard { index: 2, count: 3 }));
+}
+
+#[test]
 fn the_rows_hold_every_summary_field() {
     let scenario = load_scenario(&root().join("scenarios/runs/start_off.toml")).expect("loads");
     let options = RunOptions {
