@@ -132,6 +132,23 @@ fn a_killed_sweep_rerun_gives_the_uninterrupted_rows() {
     // Rerunning a finished sweep runs nothing and changes nothing.
     sweep_into(&sweep, &whole, Shard::WHOLE, 2);
     assert_eq!(rows_of(&whole), uninterrupted);
+    // A row edited by hand is not taken for the run its index names.
+    let mut edited = uninterrupted.clone();
+    edited[1] = edited[1].replacen(",first,", ",random,", 1);
+    std::fs::write(whole.join(RUNS), edited.join("\n") + "\n").expect("edited");
+    let loaded = load_sweep(&sweep).expect("loads");
+    let options = SweepOptions {
+        jobs: 1,
+        shard: Shard::WHOLE,
+        out: whole.clone(),
+    };
+    let said = run_sweep(&loaded, &options, &mut PlainSweepLines(|_: &str| {}))
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        said.contains("run 0 is [") && said.contains("in the file, but"),
+        "{said}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

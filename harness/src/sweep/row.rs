@@ -111,7 +111,8 @@ pub fn number(value: f64) -> String {
     }
 }
 
-fn axis_fields(sweep: &SweepFile, point: &RunPoint) -> Vec<String> {
+/// A run's axis columns, as its row starts.
+pub fn axis_fields(sweep: &SweepFile, point: &RunPoint) -> Vec<String> {
     vec![
         point.index.to_string(),
         sweep.scenarios[point.scenario].written.clone(),

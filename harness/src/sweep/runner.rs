@@ -191,6 +191,22 @@ pub fn run_sweep(
         .into_iter()
         .filter(|p| options.shard.contains(p.index))
         .collect();
+    // A row kept from before must be the run its index names (the manifest says the sweep is
+    // the same; this catches a file edited by hand).
+    for point in &mine {
+        if let Some(row) = opened.done.get(&point.index) {
+            let axes = super::row::axis_fields(sweep, point);
+            if row[..axes.len()] != axes[..] {
+                return Err(OutputError(format!(
+                    "{}: run {} is {:?} in the file, but {:?} in the sweep's grid",
+                    options.out.join(super::output::RUNS).display(),
+                    point.index,
+                    &row[..axes.len()],
+                    axes
+                )));
+            }
+        }
+    }
     let shard_runs = mine.len();
     let todo: Vec<RunPoint> = mine
         .into_iter()
