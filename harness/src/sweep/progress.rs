@@ -28,6 +28,8 @@ impl SweepStatus<'_> {
 
 /// What a sweep tells as it goes. `Send`: the runs finish on the pool's threads.
 pub trait SweepProgress: Send {
+    /// The runs are about to start: `todo` to run, `skipped` done by an earlier invocation.
+    fn started(&mut self, _todo: usize, _skipped: usize) {}
     /// A run finished.
     fn run_done(&mut self, status: &SweepStatus<'_>);
     /// The sweep's runs are over: a bar goes away.
@@ -49,6 +51,12 @@ fn eta_words(status: &SweepStatus<'_>) -> String {
 pub struct PlainSweepLines<F: FnMut(&str) + Send>(pub F);
 
 impl<F: FnMut(&str) + Send> SweepProgress for PlainSweepLines<F> {
+    fn started(&mut self, todo: usize, skipped: usize) {
+        (self.0)(&format!(
+            "chauffeur sweep: {todo} runs to do, {skipped} done before"
+        ));
+    }
+
     fn run_done(&mut self, status: &SweepStatus<'_>) {
         (self.0)(&format!(
             "chauffeur sweep: {}/{} {}, {}",
@@ -66,7 +74,7 @@ pub struct SweepBar {
 }
 
 impl SweepBar {
-    /// A bar of `todo` runs.
+    /// A bar of `todo` runs (until [`SweepProgress::started`] says how many are left).
     pub fn new(todo: usize) -> SweepBar {
         let bar = indicatif::ProgressBar::new(todo as u64);
         let style = indicatif::ProgressStyle::with_template(
@@ -81,6 +89,15 @@ impl SweepBar {
 }
 
 impl SweepProgress for SweepBar {
+    fn started(&mut self, todo: usize, skipped: usize) {
+        self.bar.set_length(todo as u64);
+        if skipped > 0 {
+            self.bar.println(format!(
+                "chauffeur sweep: {skipped} runs done before, skipped"
+            ));
+        }
+    }
+
     fn run_done(&mut self, status: &SweepStatus<'_>) {
         self.bar.set_position(status.done as u64);
         self.bar.set_message(status.run.to_string());

@@ -217,6 +217,7 @@ pub fn run_sweep(
         .num_threads(options.jobs.max(1))
         .build()
         .map_err(|e| OutputError(format!("cannot start {} threads: {e}", options.jobs)))?;
+    progress.started(todo.len(), skipped);
     let started = Instant::now();
     let stop = AtomicBool::new(false);
     let shared = Mutex::new(Shared {
