@@ -296,7 +296,14 @@ fn read_disturbance(
         let scaled = scale_disturbance_text(&text, scale)
             .map_err(|refusal| vec![(file.clone(), cannot(refusal.to_string()))])?;
         if let Err(e) = parse_disturbance(&shown, &scaled, 0, DISTURBANCE_STEP_S) {
-            let mut errors = vec![(e.file().clone(), e.diagnostic().clone())];
+            let mut diagnostic = e.diagnostic().clone();
+            if scale != 1.0 {
+                diagnostic = diagnostic.with_note(format!(
+                    "shown with its amplitudes × {} (the sweep's `amplitude_scale`)",
+                    chauffeur_diagnostics::shown_number(scale)
+                ));
+            }
+            let mut errors = vec![(e.file().clone(), diagnostic)];
             if scale != 1.0 {
                 // The reader quoted the scaled text; say where the scale came from.
                 errors.push((
