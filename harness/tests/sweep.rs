@@ -256,6 +256,34 @@ fn merge_refuses_outputs_of_different_sweeps_naming_the_difference() {
         said.contains("holds the output of another sweep: `policies` differ"),
         "{said}"
     );
+    // The same sweep file over a scenario whose text changed between two shards.
+    let source = root().join("scenarios/runs/start_off.toml");
+    let base = source.parent().expect("runs").display().to_string();
+    let original = std::fs::read_to_string(&source)
+        .expect("start_off")
+        .replace("\"../", &format!("\"{base}/../"));
+    let copy = dir.join("start_off.toml");
+    std::fs::write(&copy, &original).expect("a copy");
+    let sweep = dir.join("changing.toml");
+    std::fs::write(
+        &sweep,
+        format!("scenarios = [{copy:?}]\npolicies = [\"first\"]\nseeds = [1, 2]\n"),
+    )
+    .expect("a sweep");
+    let first = dir.join("c0");
+    sweep_into(&sweep, &first, Shard { index: 0, count: 2 }, 1);
+    std::fs::write(&copy, format!("# edited\n{original}")).expect("edited");
+    let second = dir.join("c1");
+    sweep_into(&sweep, &second, Shard { index: 1, count: 2 }, 1);
+    let said = merge(&[first, second], &dir.join("c"))
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        said.starts_with(
+            "refusing to merge outputs of different sweeps: `scenario files' contents` differ:"
+        ),
+        "{said}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
