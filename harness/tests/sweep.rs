@@ -548,6 +548,17 @@ fn bad_sweep_files_are_refused_at_their_place_before_anything_runs() {
             diagnostic.message()
         );
     }
+    // A grid past the cap: 3 policies × (1 + 4) × 100000 seeds = 1.5 million runs.
+    let text = good
+        .replacen("[\"first\"]", "[\"first\", \"random\", \"sensor\"]", 1)
+        .replacen("[0.5, 1.0]", "[0.25, 0.5, 1.0, 2.0]", 1)
+        .replacen("count = 2", "count = 100000", 1);
+    let errors = parse_sweep(&path, &text).expect_err("too many runs");
+    assert_eq!(errors[0].1.code().as_str(), "H052");
+    assert_eq!(
+        errors[0].1.message(),
+        "the grid holds 1500000 runs, expected at most 1000000"
+    );
     // The header names the file, line and column.
     let text = good.replacen("[\"first\"]", "[\"sensr\"]", 1);
     let errors = parse_sweep(&path, &text).expect_err("refused");

@@ -40,8 +40,8 @@ pub const MAX_AMPLITUDE_SCALE: f64 = 100.0;
 /// The most seeds of one sweep.
 pub const MAX_SEEDS: u64 = 100_000;
 
-/// The most runs one sweep's grid may hold.
-pub const MAX_RUNS: usize = 10_000_000;
+/// The most runs one sweep's grid may hold (its rows are kept in memory while it runs).
+pub const MAX_RUNS: usize = 1_000_000;
 
 /// A file the sweep names: as written, where it is, and its bytes' hash (so outputs of sweeps
 /// over different files are told apart).
