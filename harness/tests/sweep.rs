@@ -30,11 +30,18 @@ fn scratch(name: &str) -> PathBuf {
 /// (calm + the pothole at 3 scales) × `seeds` seeds.
 fn write_sweep(dir: &Path, seeds: u64) -> PathBuf {
     let s = root().join("scenarios");
+    // The bundled heave sweep, calm after its 20 s, to last as long as the scenarios may run.
+    let heave = std::fs::read_to_string(s.join("disturbances/heave_sweep.toml"))
+        .expect("the heave sweep")
+        .replacen("duration_s = 20.0", "duration_s = 600.0", 1);
+    assert!(heave.contains("duration_s = 600.0"));
+    let heave_path = dir.join("heave_sweep.toml");
+    std::fs::write(&heave_path, heave).expect("the disturbance");
     let text = format!(
         "scenarios = [{:?}, {:?}]\npolicies = [\"first\", \"random\"]\ndisturbances = [\"none\", {:?}]\namplitude_scale = [0.5, 1.0, 2.0]\nseeds = {{ from = 1, count = {seeds} }}\n",
         s.join("runs/start_off.toml"),
         s.join("runs/parking.toml"),
-        s.join("disturbances/heave_sweep.toml"),
+        heave_path,
     );
     let path = dir.join("sweep.toml");
     std::fs::write(&path, text).expect("the sweep file");
@@ -514,6 +521,13 @@ fn bad_sweep_files_are_refused_at_their_place_before_anything_runs() {
             "H050",
             "\"../runs/missing.toml\"",
             "cannot read the scenario file",
+        ),
+        (
+            "../disturbances/road_class_c.toml",
+            "../disturbances/cornering.toml",
+            "H056",
+            "\"../disturbances/cornering.toml\"",
+            "the disturbance lasts 10 s (its `duration_s`), less than the scenario's `stop_after_s` (600 s) of the sweep's longest scenario",
         ),
         (
             "seeds = ",

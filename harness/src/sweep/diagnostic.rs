@@ -13,6 +13,7 @@ chauffeur_diagnostics::code_table! {
     SweepUnknownValue = "H053", Error, "A `policy` or `plant` that is not one of the accepted words.";
     SweepDuplicate = "H054", Error, "An axis names the same value twice (the grid would run the same run twice).";
     SweepScaleCannotApply = "H055", Error, "An `amplitude_scale` that cannot be applied to a disturbance: a road class scaled by other than a power of two, or a scaled amplitude outside the disturbance file's ranges.";
+    SweepDisturbanceTooShort = "H056", Error, "A disturbance that lasts less than the longest `stop_after_s` of the sweep's scenarios (as a scenario's `H007`).";
 }
 
 impl Code {

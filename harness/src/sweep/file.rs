@@ -21,7 +21,8 @@
 use super::amplitude::scale_disturbance_text;
 use super::diagnostic::Code;
 use crate::scenario::{
-    load_scenario, PlantKind, PolicyKind, ScenarioErrors, DISTURBANCE_STEP_S, MAX_FILE_SEED,
+    load_scenario, too_short, PlantKind, PolicyKind, ScenarioErrors, DISTURBANCE_STEP_S,
+    MAX_FILE_SEED,
 };
 use chauffeur_diagnostics::{
     read_to_string_capped, toml_message, Diagnostic, Label, SourceFile, Span, MAX_SOURCE_BYTES,
@@ -208,11 +209,13 @@ pub fn parse_sweep(path: &Path, text: &str) -> Result<SweepFile, ScenarioErrors>
     };
     let seeds = read_seeds(&raw.seeds).map_err(here)?;
     let mut scenarios = Vec::with_capacity(raw.scenarios.get_ref().len());
+    // The longest any scenario may run: every disturbance must last that long.
+    let mut longest_stop_s: f64 = 0.0;
     for written in raw.scenarios.get_ref() {
         let scenario_path = base.join(written.get_ref());
         let bytes = read_named(&file, written, &scenario_path, "the scenario file")?;
         // Loaded whole, so a bad scenario stops the sweep before anything runs.
-        load_scenario(&scenario_path)?;
+        longest_stop_s = longest_stop_s.max(load_scenario(&scenario_path)?.stop_after_s);
         scenarios.push(NamedFile {
             written: written.get_ref().clone(),
             path: scenario_path,
@@ -236,6 +239,7 @@ pub fn parse_sweep(path: &Path, text: &str) -> Result<SweepFile, ScenarioErrors>
                     written,
                     &amplitude_scales,
                     raw.amplitude_scale.as_ref(),
+                    longest_stop_s,
                 )?);
             }
             read
@@ -270,11 +274,14 @@ fn read_disturbance(
     written: &Spanned<String>,
     scales: &[f64],
     raw_scales: Option<&Spanned<Vec<Spanned<f64>>>>,
+    longest_stop_s: f64,
 ) -> Result<DisturbanceChoice, ScenarioErrors> {
     let path = base.join(written.get_ref());
     let text = read_named(file, written, &path, "the disturbance file")?;
     let shown = path.display().to_string();
     let mut scaled_texts = Vec::with_capacity(scales.len());
+    // Its duration does not scale: said once every scale has been read.
+    let mut short = None;
     for (k, &scale) in scales.iter().enumerate() {
         // Where the scale is written (the whole list when it is the default 1.0).
         let scale_at = raw_scales
@@ -295,7 +302,11 @@ fn read_disturbance(
         };
         let scaled = scale_disturbance_text(&text, scale)
             .map_err(|refusal| vec![(file.clone(), cannot(refusal.to_string()))])?;
-        if let Err(e) = parse_disturbance(&shown, &scaled, 0, DISTURBANCE_STEP_S) {
+        let parsed = parse_disturbance(&shown, &scaled, 0, DISTURBANCE_STEP_S);
+        if let Ok(disturbance) = &parsed {
+            short = short.or_else(|| too_short(disturbance, longest_stop_s));
+        }
+        if let Err(e) = parsed {
             let mut diagnostic = e.diagnostic().clone();
             if scale != 1.0 {
                 diagnostic = diagnostic.with_note(format!(
@@ -317,6 +328,17 @@ fn read_disturbance(
             return Err(errors);
         }
         scaled_texts.push(scaled);
+    }
+    if let Some(why) = short {
+        return Err(vec![(
+            file.clone(),
+            error(
+                Code::SweepDisturbanceTooShort,
+                span(written),
+                format!("{why} of the sweep's longest scenario"),
+                format!("give the disturbance `duration_s = {longest_stop_s}` or more, or the scenarios a shorter `stop_after_s`"),
+            ),
+        )]);
     }
     Ok(DisturbanceChoice::File {
         file: NamedFile {
