@@ -8,6 +8,7 @@
 mod bindings;
 mod characterize;
 mod check;
+mod fuzz;
 mod generate;
 mod output;
 mod run;
@@ -175,6 +176,47 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         trace: Option<PathBuf>,
     },
+    /// Fuzz a grammar system: random valid task streams through a plant, checked against the
+    /// invariants (docs/fuzzing.md).
+    ///
+    /// Each case draws a stream (at each step one of the commands the system accepts now),
+    /// runs it as `chauffeur run` would (policy `random`, the case's seed) and checks the
+    /// grammars, the discrete model, synchronization, the schedule's order, the cycle's work
+    /// and the run's end. The first failure is shrunk to a minimal stream and printed with a
+    /// scenario that reproduces it. One line per case on standard output; a progress bar on
+    /// standard error when it is a terminal. Exit 0 when every case passed, 1 on a failure or
+    /// an input with errors, 2 on usage errors.
+    Fuzz {
+        /// The grammar system file (`scenarios/systems/*.toml`; it names its bindings).
+        system: PathBuf,
+        /// The cockpit file [default: ../cockpit/compact_car_assisted.toml from the system's
+        /// folder].
+        #[arg(long, value_name = "FILE")]
+        cockpit: Option<PathBuf>,
+        /// The plant: `kinematic` (ideal, fast) or `physics` (REEM-C in Rapier, seconds a case).
+        #[arg(long, value_enum, default_value_t = PlantArg::Kinematic)]
+        plant: PlantArg,
+        /// How many cases (at least 1).
+        #[arg(long, value_parser = at_least_one_u32, default_value_t = 256)]
+        cases: u32,
+        /// The most task commands a stream has (at least 1).
+        #[arg(long, value_parser = at_least_one(), default_value_t = 30)]
+        max_len: usize,
+        /// How often a command that is not valid now is mixed in, 0 to 1.
+        #[arg(long, default_value_t = 0.0)]
+        invalid_rate: f64,
+        /// A disturbance file (docs/disturbance-file.md), applied on the physics plant with
+        /// each case's seed.
+        #[arg(long, value_name = "FILE")]
+        disturbance: Option<PathBuf>,
+        /// The seed of the cases, 0 to 2^64 - 1.
+        #[arg(long, value_parser = parse_seed, default_value_t = 1)]
+        seed: u64,
+        /// Write the failure's scenario (`failure.toml`) and the failing seeds
+        /// (`fuzz.proptest-regressions`, tried first next time) into this folder.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Explore the reachable state graph (bounded) and count states and transitions.
     ///
     /// Exit 0 when the whole graph was explored; 3 when --max, --max-memory-mib, --max-steps
@@ -196,6 +238,14 @@ enum Command {
         #[command(flatten)]
         limits: Limits,
     },
+}
+
+/// `--cases 0` → `expected at least 1`.
+fn at_least_one_u32(text: &str) -> Result<u32, String> {
+    match text.parse::<u32>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("expected a count from 1 to {}", u32::MAX)),
+    }
 }
 
 /// A count flag that must be at least 1: a bound of 0 would refuse every input.
@@ -370,6 +420,32 @@ fn main() -> ExitCode {
                 }),
                 wall_time: !no_wall_time,
                 trace,
+            },
+        ),
+        Command::Fuzz {
+            system,
+            cockpit,
+            plant,
+            cases,
+            max_len,
+            invalid_rate,
+            disturbance,
+            seed,
+            out,
+        } => fuzz::run(
+            &system,
+            fuzz::Flags {
+                cockpit,
+                plant: match plant {
+                    PlantArg::Kinematic => chauffeur_harness::PlantKind::Kinematic,
+                    PlantArg::Physics => chauffeur_harness::PlantKind::Physics,
+                },
+                cases,
+                max_len,
+                invalid_rate,
+                disturbance,
+                seed,
+                out,
             },
         ),
         Command::States {

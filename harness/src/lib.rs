@@ -9,7 +9,14 @@
 //! - [`geometry`]: the plants' geometry from the scenario's cockpit file;
 //! - [`physics_plant`]: the interpreter's `Plant` on REEM-C simulated in Rapier (the physics
 //!   world), with the robot's own tolerances and limits;
-//! - [`streams`]: random valid planner-command streams of a system, for property tests;
+//! - [`strategy`]: proptest strategies of valid task streams drawn from a system (weighted,
+//!   invalid commands at a rate, shrinking to shorter streams and earlier choices) and of
+//!   disturbances;
+//! - [`invariants`]: what a run of a stream must keep, as functions a test composes (grammar
+//!   correctness, the model silent, synchronization, the schedule's order, the cycle's work,
+//!   no fault, no unrecovered slip);
+//! - [`fuzz`]: `chauffeur fuzz`'s library: cases run and checked, a failure shrunk and written
+//!   as a scenario, failing seeds persisted;
 //! - [`policy`]: the sensor-aware choice policy (`policy = "sensor"`): each option scored by
 //!   REEM-C's arm IK at its grab points and arc ends (joint-limit margin), its travel and its
 //!   re-grabs, from a snapshot of the plant; and the joint margins of the grasps a run makes;
@@ -27,13 +34,15 @@
 #![warn(missing_docs)]
 
 pub mod diagnostic;
+pub mod fuzz;
 pub mod geometry;
+pub mod invariants;
 pub mod physics_plant;
 pub mod policy;
 pub mod progress;
 pub mod run;
 pub mod scenario;
-pub mod streams;
+pub mod strategy;
 pub mod trace;
 pub mod work;
 

@@ -10,7 +10,7 @@
 //! `--release -- --ignored` (see `.ci/run`). One short calm run stays in the debug suite.
 
 use chauffeur_harness::scenario::{NamedDisturbance, ScenarioCommand};
-use chauffeur_harness::streams::valid_stream;
+use chauffeur_harness::strategy::{draw_stream, DrawPolicy, StreamConfig};
 use chauffeur_harness::{load_scenario, run, PlantKind, RunOptions, Scenario};
 use chauffeur_interpreter::Timing;
 use chauffeur_physics::disturbance::load_disturbance;
@@ -113,15 +113,19 @@ proptest! {
     /// `physics_runs.proptest-regressions` and tried first next time.
     #[test]
     fn short_random_valid_streams_run_on_the_physics_plant_with_no_fault(
-        seed in 0u64..1_000_000,
-        len in 1usize..=3,
+        draws in prop::collection::vec((any::<u8>(), any::<u8>()), 1..=3),
     ) {
         let mut scenario = scenario("start_off", 1, false);
-        let stream = valid_stream(&scenario.system, &scenario.bindings, seed, len)
-            .expect("a generator");
+        // Drawn with the scenario's policy (`first`), so every command is accepted in the run.
+        let config = StreamConfig {
+            policy: DrawPolicy::First,
+            ..StreamConfig::new(3)
+        };
+        let stream = draw_stream(&scenario.system, config, 0, &draws).expect("a generator");
+        let stream = stream.names();
         scenario.commands = stream
             .iter()
-            .map(|name| ScenarioCommand { name: name.clone(), at_s: None })
+            .map(|name| ScenarioCommand { name: name.to_string(), at_s: None })
             .collect();
         let (out, summary) = outcome(&scenario, Timing::Async);
         let last: Vec<&str> = out.lines().rev().take(2).collect();
