@@ -25,7 +25,9 @@ use crate::work::CycleWork;
 use chauffeur_grammar::generator::{ChoicePolicy, Config, FirstPolicy, RandomPolicy};
 use chauffeur_grammar::system::{System, SystemGenerator, SystemReaction};
 use chauffeur_interpreter::action::{Control, Grip, Limb};
-use chauffeur_interpreter::exec::{execute, ExecConfig, ExecReport, Plan, PlannedTask, Timing};
+use chauffeur_interpreter::exec::{
+    ExecConfig, ExecReport, Executor, Plan, PlannedTask, Progress, Timing,
+};
 use chauffeur_interpreter::plant::{
     CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, KinematicConfig,
     KinematicPlant, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
@@ -138,7 +140,9 @@ pub struct Replay {
     /// The model's violations, each with the planner command whose task raised it (`None`:
     /// the end of input, judged only when every grammar could finish there).
     pub violations: Vec<(Option<String>, Violation)>,
-    /// The accepted tasks and the end of input, planned.
+    /// The accepted tasks and the end of input, in order.
+    pub tasks: Vec<PlannedTask>,
+    /// Those tasks, planned.
     pub plan: Plan,
 }
 
@@ -196,6 +200,7 @@ impl Replay {
             ticks,
             violations,
             plan: Plan::new(bindings, CockpitModel::default(), &tasks),
+            tasks,
         })
     }
 }
@@ -529,7 +534,7 @@ pub fn run_finished(summary: &Summary) -> Checked {
     }
 }
 
-/// A replay's plan executed on the kinematic plant, recorded.
+/// A replay's tasks executed on the kinematic plant, recorded.
 #[derive(Clone, Debug)]
 pub struct Execution {
     /// The timing it ran in.
@@ -603,7 +608,9 @@ impl Plant for Recording {
     }
 }
 
-/// Executes `replay`'s plan on a fresh kinematic plant with `geometry`, in `timing`.
+/// Executes `replay`'s tasks on a fresh kinematic plant with `geometry`, in `timing`, each
+/// pushed once the one before has finished, as the run pushes them (a plan given whole would
+/// cost more: the executor looks at every unit of its plan each control period).
 pub fn execute_kinematic(
     replay: &Replay,
     bindings: &BindingSet,
@@ -621,10 +628,31 @@ pub fn execute_kinematic(
         timing,
         ..ExecConfig::default()
     };
-    let report = execute(&replay.plan, bindings, &mut plant, &config).map_err(|e| e.to_string())?;
+    let mut executor = Executor::new(
+        bindings,
+        Plan::starting_from(CockpitModel::default()),
+        config,
+        &plant,
+    )
+    .map_err(|e| e.to_string())?;
+    let mut next = 0;
+    loop {
+        if next < replay.tasks.len() && (next == 0 || executor.task_finished(next - 1)) {
+            executor.push(&replay.tasks[next]);
+            next += 1;
+            continue;
+        }
+        match executor.step(&mut plant) {
+            Progress::Busy => {}
+            Progress::Stopped => break,
+            Progress::Idle if next == replay.tasks.len() => break,
+            // Every task pushed so far finished: the next is pushed at the loop's top.
+            Progress::Idle => {}
+        }
+    }
     Ok(Execution {
         timing,
-        report,
+        report: executor.into_report(),
         overheld: plant.overheld,
     })
 }
