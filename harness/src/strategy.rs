@@ -299,7 +299,8 @@ pub fn task_streams<'s>(
     Ok((
         // A seed a scenario file can hold (TOML integers are signed).
         (0..=MAX_FILE_SEED).no_shrink(),
-        prop::collection::vec((any::<u8>(), any::<u8>()), 0..=max_len),
+        // At least one command: a scenario holds one or more.
+        prop::collection::vec((any::<u8>(), any::<u8>()), max_len.min(1)..=max_len),
     )
         .prop_map(move |(seed, draws)| drawer.realize(seed, &draws)))
 }
