@@ -11,6 +11,7 @@ use chauffeur_harness::fuzz::{
     fuzz, load_target, FuzzBar, FuzzConfig, FuzzError, FuzzInputs, FuzzProgress, Quiet,
 };
 use chauffeur_harness::PlantKind;
+use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -22,6 +23,8 @@ pub struct Flags {
     pub cases: u32,
     pub max_len: usize,
     pub invalid_rate: f64,
+    /// `COMMAND=WEIGHT` pairs, as given.
+    pub weights: Vec<String>,
     pub disturbance: Option<PathBuf>,
     pub seed: u64,
     pub out: Option<PathBuf>,
@@ -43,6 +46,21 @@ pub fn run(system: &Path, flags: Flags) -> Result<ExitCode, Failure> {
             flags.invalid_rate
         )));
     }
+    let mut weights = BTreeMap::new();
+    for pair in &flags.weights {
+        let parsed = pair
+            .split_once('=')
+            .and_then(|(name, weight)| Some((name.trim(), weight.trim().parse::<u32>().ok()?)));
+        match parsed {
+            Some((name, weight)) if !name.is_empty() => {
+                weights.insert(name.to_string(), weight);
+            }
+            _ => return Err(Failure::Usage(format!(
+                "--weight {pair}: expected COMMAND=WEIGHT, the weight a whole number from 0 to {}",
+                u32::MAX
+            ))),
+        }
+    }
     let inputs = FuzzInputs {
         system: system.to_path_buf(),
         cockpit: flags.cockpit.unwrap_or_else(|| default_cockpit(system)),
@@ -54,6 +72,7 @@ pub fn run(system: &Path, flags: Flags) -> Result<ExitCode, Failure> {
         max_len: flags.max_len,
         seed: flags.seed,
         invalid_rate: flags.invalid_rate,
+        weights,
         out: flags.out,
         ..FuzzConfig::default()
     };

@@ -205,6 +205,10 @@ enum Command {
         /// How often a command that is not valid now is mixed in, 0 to 1.
         #[arg(long, default_value_t = 0.0)]
         invalid_rate: f64,
+        /// A planner command's weight among the valid ones, `COMMAND=WEIGHT` (a whole number;
+        /// 0: never drawn; every command weighs 1 otherwise), repeatable.
+        #[arg(long, value_name = "COMMAND=WEIGHT")]
+        weight: Vec<String>,
         /// A disturbance file (docs/disturbance-file.md), applied on the physics plant with
         /// each case's seed.
         #[arg(long, value_name = "FILE")]
@@ -429,6 +433,7 @@ fn main() -> ExitCode {
             cases,
             max_len,
             invalid_rate,
+            weight,
             disturbance,
             seed,
             out,
@@ -443,6 +448,7 @@ fn main() -> ExitCode {
                 cases,
                 max_len,
                 invalid_rate,
+                weights: weight,
                 disturbance,
                 seed,
                 out,

@@ -41,6 +41,7 @@ use proptest::test_runner::{
     TestRng, TestRunner,
 };
 use std::cell::RefCell;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -72,6 +73,8 @@ pub struct FuzzConfig {
     pub seed: u64,
     /// How often a command the system does not accept now is mixed in, 0 to 1.
     pub invalid_rate: f64,
+    /// Each planner command's weight among the valid ones (absent: 1; 0: never drawn).
+    pub weights: BTreeMap<String, u32>,
     /// The executor's timing.
     pub timing: Timing,
     /// Each case's time limit, simulated s.
@@ -93,6 +96,7 @@ impl Default for FuzzConfig {
             max_len: 30,
             seed: 1,
             invalid_rate: 0.0,
+            weights: BTreeMap::new(),
             timing: Timing::Async,
             stop_after_s: 1800.0,
             invariants: Invariant::ALL.to_vec(),
@@ -453,8 +457,8 @@ pub fn fuzz(
     progress: &mut dyn FuzzProgress,
 ) -> Result<FuzzReport, FuzzError> {
     let stream_config = StreamConfig {
-        max_len: config.max_len,
         invalid_rate: config.invalid_rate,
+        weights: config.weights.clone(),
         ..StreamConfig::new(config.max_len)
     };
     // The strategy holds the system borrowed; the target is borrowed again for each case.
