@@ -55,10 +55,12 @@ pub fn run(system: &Path, flags: Flags) -> Result<ExitCode, Failure> {
             Some((name, weight)) if !name.is_empty() => {
                 weights.insert(name.to_string(), weight);
             }
-            _ => return Err(Failure::Usage(format!(
+            _ => {
+                return Err(Failure::Usage(format!(
                 "--weight {pair}: expected COMMAND=WEIGHT, the weight a whole number from 0 to {}",
                 u32::MAX
-            ))),
+            )))
+            }
         }
     }
     let inputs = FuzzInputs {
@@ -80,6 +82,12 @@ pub fn run(system: &Path, flags: Flags) -> Result<ExitCode, Failure> {
         let drawn = chauffeur_grammar::render_capped(errors.iter().map(|(f, d)| (f, d)));
         Failure::Diagnostic(drawn.join("\n\n"))
     })?;
+    if let (Some(disturbance), PlantKind::Kinematic) = (&inputs.disturbance, inputs.plant) {
+        crate::output::note(&format!(
+            "chauffeur fuzz: note: the kinematic plant has no car body: the disturbance `{}` is checked, not applied",
+            disturbance.display()
+        ));
+    }
     crate::output::note(&format!(
         "chauffeur fuzz: {} cases of at most {} commands on the {} plant, seed {}",
         config.cases,
