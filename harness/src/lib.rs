@@ -16,8 +16,9 @@
 //! - [`run`](mod@run): a scenario run on its plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
 //!   a summary);
-//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz) and the
-//!   [`TracedPlant`] seam through which a plant gives its signal columns;
+//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz, and `trace.mcap`
+//!   for Foxglove) and the [`TracedPlant`] seam through which a plant gives its signal
+//!   columns and its pose;
 //! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
 //! - [`work`]: the controller cycle's work, counted per control period.
 //!

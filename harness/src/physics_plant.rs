@@ -761,6 +761,69 @@ impl crate::trace::TracedPlant for PhysicsPlant {
         columns
     }
 
+    /// Every actuated joint (its angle and speed from the multibody; no effort: Rapier keeps
+    /// no multibody motor impulse), every link body by its URDF name (links Rapier merged
+    /// into their parent are absent: a viewer places them by their fixed joints) and each
+    /// mechanism's moving body, in the world's frame, which is the car's.
+    fn pose(&self, pose: &mut crate::trace::PlantPose) {
+        use crate::trace::{FrameSample, JointSample};
+        let world = &self.world;
+        for joint in world.body.joints() {
+            let state =
+                world
+                    .world
+                    .multibody_joints
+                    .get(joint.handle)
+                    .and_then(|(multibody, link_id)| {
+                        let link = multibody.link(link_id)?;
+                        let velocity = multibody.joint_velocity(link).get(0).copied()?;
+                        Some((link.joint.coords()[3] as f64, velocity as f64))
+                    });
+            let (position_rad, velocity_rad_s) = state.unwrap_or((f64::NAN, f64::NAN));
+            pose.joints.push(JointSample {
+                name: joint.name.clone(),
+                position_rad,
+                velocity_rad_s,
+                effort_nm: None,
+            });
+        }
+        let frame = |name: String, handle: rapier3d::prelude::RigidBodyHandle| {
+            let body = &world.world.bodies[handle];
+            let (p, q) = (body.translation(), body.rotation());
+            FrameSample {
+                name,
+                translation_m: [p.x as f64, p.y as f64, p.z as f64],
+                rotation_xyzw: [q.x as f64, q.y as f64, q.z as f64, q.w as f64],
+            }
+        };
+        let mut links: Vec<FrameSample> = world
+            .world
+            .bodies
+            .iter()
+            .filter_map(|(handle, _)| {
+                let name = world.body.link_name(handle)?;
+                Some(frame(name.to_string(), handle))
+            })
+            .collect();
+        // By name: the order a viewer lists them in, the same whatever Rapier's arena does.
+        links.sort_by(|a, b| a.name.cmp(&b.name));
+        pose.frames.extend(links);
+        pose.frames
+            .push(frame("steering_wheel".into(), world.wheel.body()));
+        for kind in PedalKind::ALL {
+            pose.frames.push(frame(
+                format!("{}_pedal", kind.name()),
+                world.pedal(kind).body(),
+            ));
+        }
+        pose.frames
+            .push(frame("gear_lever".into(), world.lever.body()));
+        pose.frames
+            .push(frame("turn_signal_stalk".into(), world.stalk.body()));
+        pose.frames
+            .push(frame("handbrake".into(), world.handbrake.body()));
+    }
+
     fn signal_row(&self, row: &mut Vec<f64>) {
         crate::trace::common_signal_row(self, row);
         for joint in self.world.body.joints() {

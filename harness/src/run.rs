@@ -483,7 +483,8 @@ fn trace_signals(
     let grouped = turns.iter().any(|(turn, _)| turn.hands().len() > 1);
     let squeeze = grouped.then(|| plant.squeeze_force_n()).flatten();
     row.push(squeeze.unwrap_or(f64::NAN));
-    trace.signal_row(now, row)
+    trace.signal_row(now, row)?;
+    trace.plant_pose(plant)
 }
 
 /// The columns [`trace_signals`] adds after the plant's.

@@ -1,6 +1,6 @@
-//! A run's trace (`chauffeur run --trace DIR`): three files written as the run goes, each line
-//! flushed as it is written, so a run stopped by a fault or a timeout keeps everything up to
-//! that point.
+//! A run's trace (`chauffeur run --trace DIR`): three text files written as the run goes, each
+//! line flushed as it is written, so a run stopped by a fault or a timeout keeps everything up
+//! to that point, and `trace.mcap` for Foxglove.
 //!
 //! - `commands.jsonl`: the per-command lines standard output gets (the end of input's line
 //!   included, the summary not);
@@ -12,7 +12,11 @@
 //!   `time_s`, the plant's columns ([`TracedPlant`]: the ones every plant gives,
 //!   [`common_signal_columns`], then the plant's own), and the executor's
 //!   (`squeeze_force_n`: the largest grip force of a synchronized group's hands while a group
-//!   turns the wheel, empty otherwise).
+//!   turns the wheel, empty otherwise);
+//! - `trace.mcap` (`mcap_file.rs`): the same run as MCAP topics — joint states, the frames of
+//!   the robot's links and the controls ([`TracedPlant::pose`], `pose.rs`), the wheel angle
+//!   and its reference, grasp forces, every signal, and a log of commands, actions and faults
+//!   — finished when the trace is dropped ([`Trace::finish`] to see its error).
 //!
 //! Numbers are written deterministically (CSV cells with six decimals, JSON numbers rounded
 //! to 1e-6 and printed shortest round-trip), so the same scenario and seed give the same bytes.
@@ -28,6 +32,14 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+mod mcap_file;
+mod pose;
+
+pub use mcap_file::TOPICS as MCAP_TOPICS;
+pub use pose::{
+    axis_angle_xyzw, limb_and_wheel_frames, FrameSample, JointSample, PlantPose, CAR_FRAME,
+};
+
 /// A plant that can say what it is doing, a row per control period: the signals a trace
 /// writes. Every plant gives the common columns ([`common_signal_columns`], written by
 /// [`common_signal_row`]) first, then its own (the physics plant: every joint angle).
@@ -37,6 +49,13 @@ pub trait TracedPlant: Plant {
 
     /// Appends the current values, one per column (`NaN`: no value, an empty cell).
     fn signal_row(&self, row: &mut Vec<f64>);
+
+    /// Appends its shape now (`trace.mcap`'s joint states and frames): by default what the
+    /// [`Plant`] interface gives, the limbs' end points and the wheel
+    /// ([`limb_and_wheel_frames`]).
+    fn pose(&self, pose: &mut PlantPose) {
+        limb_and_wheel_frames(self, &mut pose.frames);
+    }
 }
 
 impl TracedPlant for KinematicPlant {
@@ -173,12 +192,14 @@ impl std::fmt::Display for TraceError {
 
 impl std::error::Error for TraceError {}
 
-/// The three files of a trace, open for writing.
+/// The four files of a trace, open for writing.
 pub struct Trace {
     dir: PathBuf,
     commands: BufWriter<File>,
     actions: BufWriter<File>,
     signals: BufWriter<File>,
+    mcap: mcap_file::McapTrace,
+    pose: PlantPose,
     /// The signal columns' count, `time_s` included (0 until the header is written).
     n_columns: usize,
     line: String,
@@ -191,7 +212,7 @@ impl std::fmt::Debug for Trace {
 }
 
 impl Trace {
-    /// Opens (creating or truncating) the three files in `dir`, creating the folder if it is
+    /// Opens (creating or truncating) the four files in `dir`, creating the folder if it is
     /// missing; refuses a path that is a file, and any folder or file it cannot write.
     pub fn create(dir: &Path) -> Result<Trace, TraceError> {
         let error = |path: &Path, what: String| TraceError {
@@ -214,6 +235,11 @@ impl Trace {
             commands: open("commands.jsonl")?,
             actions: open("actions.jsonl")?,
             signals: open("signals.csv")?,
+            mcap: {
+                let path = dir.join("trace.mcap");
+                mcap_file::McapTrace::create(&path).map_err(|what| error(&path, what))?
+            },
+            pose: PlantPose::default(),
             n_columns: 0,
             line: String::new(),
         })
@@ -228,7 +254,8 @@ impl Trace {
     pub fn command_line(&mut self, json: &str) -> std::io::Result<()> {
         self.commands.write_all(json.as_bytes())?;
         self.commands.write_all(b"\n")?;
-        self.commands.flush()
+        self.commands.flush()?;
+        self.mcap.command_line(json)
     }
 
     /// Writes one action's record.
@@ -236,7 +263,8 @@ impl Trace {
         let text = serde_json::to_string(record).map_err(std::io::Error::other)?;
         self.actions.write_all(text.as_bytes())?;
         self.actions.write_all(b"\n")?;
-        self.actions.flush()
+        self.actions.flush()?;
+        self.mcap.action(record)
     }
 
     /// Writes the signals' header: `time_s` then `columns`.
@@ -249,8 +277,22 @@ impl Trace {
             self.line.push_str(column);
         }
         self.line.push('\n');
+        self.mcap.signal_header(columns);
         self.signals.write_all(self.line.as_bytes())?;
         self.signals.flush()
+    }
+
+    /// Writes the plant's shape at its time to `trace.mcap` (joint states, frames).
+    pub fn plant_pose(&mut self, plant: &dyn TracedPlant) -> std::io::Result<()> {
+        self.pose.clear();
+        plant.pose(&mut self.pose);
+        self.mcap.pose(plant.time_s(), &self.pose)
+    }
+
+    /// Finishes `trace.mcap` (its summary and footer; dropping the trace does it too, without
+    /// saying whether it could).
+    pub fn finish(mut self) -> std::io::Result<()> {
+        self.mcap.finish()
     }
 
     /// Writes one signals row: the time, then `values` (as many as the header's columns;
@@ -271,7 +313,8 @@ impl Trace {
         }
         self.line.push('\n');
         self.signals.write_all(self.line.as_bytes())?;
-        self.signals.flush()
+        self.signals.flush()?;
+        self.mcap.signal_row(time_s, values)
     }
 }
 
