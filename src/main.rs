@@ -10,6 +10,7 @@ mod characterize;
 mod check;
 mod generate;
 mod output;
+mod plot;
 mod run;
 mod sim;
 mod states;
@@ -105,6 +106,21 @@ enum Command {
         /// Folder to write into (created if missing).
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Draw a run's trace (`chauffeur run --trace DIR`) as PNGs: the wheel's angle against its
+    /// reference, the squeeze, joints against their limits, pedals, the lever's path, and a
+    /// timeline of the actions per limb.
+    ///
+    /// Exit 0 when every plot was written, 1 when the trace cannot be read or a file written.
+    Plot {
+        /// The trace folder.
+        trace: PathBuf,
+        /// Folder to write into (created if missing; default `TRACE/plots`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The robot's URDF, for the joints' limits (`scenarios/robot/reemc.urdf`).
+        #[arg(long)]
+        robot: Option<PathBuf>,
     },
     /// Simulate the seated robot turning the wheel back and forth with both hands.
     ///
@@ -335,6 +351,7 @@ fn main() -> ExitCode {
             },
         ),
         Command::Characterize { cockpit, out } => characterize::run(&cockpit, &out),
+        Command::Plot { trace, out, robot } => plot::run(&trace, out.as_deref(), robot.as_deref()),
         Command::Verify {
             system,
             max_states,

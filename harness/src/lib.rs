@@ -19,6 +19,8 @@
 //! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz, and `trace.mcap`
 //!   for Foxglove) and the [`TracedPlant`] seam through which a plant gives its signal
 //!   columns and its pose;
+//! - [`plot`]: `chauffeur plot`'s PNGs of a trace (the wheel, the squeeze, joints against
+//!   their limits, pedals, the lever's path, a timeline of the actions per limb);
 //! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
 //! - [`work`]: the controller cycle's work, counted per control period.
 //!
@@ -30,6 +32,7 @@
 pub mod diagnostic;
 pub mod geometry;
 pub mod physics_plant;
+pub mod plot;
 pub mod policy;
 pub mod progress;
 pub mod run;

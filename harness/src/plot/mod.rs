@@ -1,0 +1,292 @@
+//! `chauffeur plot TRACE_DIR [--out DIR]`: a run's trace (the folder `chauffeur run --trace`
+//! writes) drawn as PNGs, with plotters and the embedded DejaVu Sans (no system fonts).
+//!
+//! The plots ([`plots`], each named by its file):
+//!
+//! - `wheel.png` — the wheel's angle against the running turn's reference;
+//! - `squeeze.png` — the squeeze between the hands on the rim, and each hand's grip force;
+//! - `joints_<limb>.png` — each joint of a limb's chain (and `joints_torso.png`), a panel per
+//!   joint against its limits (from the robot's URDF when given); only for a trace with joint
+//!   columns (the physics plant's);
+//! - `pedals.png` — the three pedals' travels;
+//! - `lever.png` — the lever's path in the gate plane (select against shift angle);
+//! - `timeline.png` — a row per limb, a bar per action, faults marked (`timeline.rs`).
+//!
+//! Everything is drawn in memory before any file is written, so a trace that cannot be read
+//! leaves the output folder as it was; the same trace gives the same bytes.
+//!
+//! Not here: the trace's files (`trace/`), the command line (`src/plot.rs`).
+
+mod charts;
+mod read;
+mod timeline;
+
+pub use read::{read_trace, Action, Fault, PlotError, Signals, TraceData, REQUIRED_COLUMNS};
+pub use timeline::{Bar, Timeline, EVENTS_ROW};
+
+use charts::{DrawResult, JointPanel, Labels, Series, PALETTE};
+use chauffeur_interpreter::action::Limb;
+use plotters::style::FontStyle;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The size of every plot, pixels.
+const SIZE: (u32, u32) = (1000, 560);
+
+/// A joint panel's height, pixels.
+const JOINT_PANEL_PX: u32 = 140;
+
+/// Each revolute joint's limits, radians, by name: read from a URDF.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JointLimits(pub BTreeMap<String, (f64, f64)>);
+
+impl JointLimits {
+    /// The revolute joints' limits of the URDF at `path`.
+    pub fn from_urdf(path: &Path) -> Result<JointLimits, PlotError> {
+        let text = chauffeur_diagnostics::read_to_string_capped(
+            path,
+            chauffeur_diagnostics::MAX_SOURCE_BYTES,
+        )
+        .map_err(|e| PlotError::file(path, format!("cannot read it: {e}")))?;
+        let robot = urdf_rs::read_from_string(&text)
+            .map_err(|e| PlotError::file(path, format!("not a URDF robot: {e}")))?;
+        Ok(JointLimits(
+            robot
+                .joints
+                .iter()
+                .filter(|j| matches!(j.joint_type, urdf_rs::JointType::Revolute))
+                .map(|j| (j.name.clone(), (j.limit.lower, j.limit.upper)))
+                .collect(),
+        ))
+    }
+}
+
+/// One plot, drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotFile {
+    /// Its file name (`wheel.png`, …).
+    pub name: String,
+    /// The PNG's bytes.
+    pub bytes: Vec<u8>,
+}
+
+/// Registers the embedded font as plotters' `sans-serif` (once per process is enough; again
+/// is harmless).
+fn register_font() -> Result<(), PlotError> {
+    plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
+        .map_err(|_| PlotError::file(Path::new("DejaVuSans"), "the embedded font does not load"))
+}
+
+/// The joint columns of a trace (`<joint>_deg` for the physics plant's joints), grouped by the
+/// limb whose chain they are in (`torso` for the rest), in column order.
+fn joint_groups(signals: &Signals) -> Vec<(String, Vec<(String, usize)>)> {
+    let mut groups: Vec<(String, Vec<(String, usize)>)> = Vec::new();
+    for (i, name) in signals.names.iter().enumerate() {
+        let Some(joint) = name.strip_suffix("_deg") else {
+            continue;
+        };
+        if !joint.ends_with("_joint") {
+            continue;
+        }
+        let group = match () {
+            _ if joint.starts_with("arm_left") => Limb::LeftHand.as_str(),
+            _ if joint.starts_with("arm_right") => Limb::RightHand.as_str(),
+            _ if joint.starts_with("leg_left") => Limb::LeftFoot.as_str(),
+            _ if joint.starts_with("leg_right") => Limb::RightFoot.as_str(),
+            _ => "torso",
+        };
+        match groups.iter_mut().find(|(g, _)| g == group) {
+            Some((_, joints)) => joints.push((joint.to_string(), i)),
+            None => groups.push((group.to_string(), vec![(joint.to_string(), i)])),
+        }
+    }
+    groups
+}
+
+/// Every plot of a trace, in memory.
+pub fn plots(data: &TraceData, limits: Option<&JointLimits>) -> Result<Vec<PlotFile>, PlotError> {
+    register_font()?;
+    let signals = &data.signals;
+    let time = signals.time();
+    let column = |name: &str| -> Vec<f64> {
+        signals
+            .column(name)
+            .map_or_else(|| vec![f64::NAN; time.len()], <[f64]>::to_vec)
+    };
+    let mut files = Vec::new();
+    let mut add = |name: &str, drawn: DrawResult<Vec<u8>>| -> Result<(), PlotError> {
+        let bytes =
+            drawn.map_err(|e| PlotError::file(Path::new(name), format!("cannot draw it: {e}")))?;
+        files.push(PlotFile {
+            name: name.to_string(),
+            bytes,
+        });
+        Ok(())
+    };
+
+    let wheel = [
+        // The measured angle wide, the reference thin over it: both show where they agree.
+        Series::of("measured", PALETTE[0], time, &column("wheel_angle_deg")).width(5),
+        Series::of(
+            "reference (while a turn runs)",
+            PALETTE[1],
+            time,
+            &column("wheel_reference_deg"),
+        ),
+    ];
+    add(
+        "wheel.png",
+        charts::render(SIZE, |area| {
+            charts::lines(
+                area,
+                Labels {
+                    title: "wheel angle: reference against measured",
+                    x: "time (s)",
+                    y: "wheel angle (°, positive left)",
+                },
+                &wheel,
+                2.0,
+            )
+        }),
+    )?;
+
+    let squeeze = [
+        Series::of(
+            "squeeze between the hands",
+            PALETTE[3],
+            time,
+            &column("squeeze_force_n"),
+        ),
+        Series::of(
+            "left hand's grip",
+            PALETTE[0],
+            time,
+            &column("left_hand_contact_force_n"),
+        ),
+        Series::of(
+            "right hand's grip",
+            PALETTE[1],
+            time,
+            &column("right_hand_contact_force_n"),
+        ),
+    ];
+    add(
+        "squeeze.png",
+        charts::render(SIZE, |area| {
+            charts::lines(
+                area,
+                Labels {
+                    title: "squeeze force (while a group turns the wheel) and grip forces",
+                    x: "time (s)",
+                    y: "force (N)",
+                },
+                &squeeze,
+                1.0,
+            )
+        }),
+    )?;
+
+    for (group, joints) in joint_groups(signals) {
+        let panels: Vec<JointPanel> = joints
+            .iter()
+            .map(|(joint, i)| JointPanel {
+                name: joint.trim_end_matches("_joint").to_string(),
+                points: time
+                    .iter()
+                    .copied()
+                    .zip(signals.columns[*i].iter().copied())
+                    .collect(),
+                limits_deg: limits
+                    .and_then(|l| l.0.get(joint))
+                    .map(|&(lo, hi)| (lo.to_degrees(), hi.to_degrees())),
+            })
+            .collect();
+        let title = match limits {
+            Some(_) => format!("{group}: joint angles against their limits (red)"),
+            None => format!("{group}: joint angles (no URDF given: no limits)"),
+        };
+        let size = (SIZE.0, 40 + JOINT_PANEL_PX * panels.len() as u32);
+        add(
+            &format!("joints_{group}.png"),
+            charts::render(size, |area| charts::joint_panels(area, &title, &panels)),
+        )?;
+    }
+
+    let pedals = [
+        Series::of(
+            "accelerator",
+            PALETTE[2],
+            time,
+            &column("accelerator_travel"),
+        ),
+        Series::of("brake", PALETTE[3], time, &column("brake_travel")),
+        Series::of("clutch", PALETTE[0], time, &column("clutch_travel")),
+    ];
+    add(
+        "pedals.png",
+        charts::render(SIZE, |area| {
+            charts::lines(
+                area,
+                Labels {
+                    title: "pedal travels",
+                    x: "time (s)",
+                    y: "travel (fraction of full)",
+                },
+                &pedals,
+                1.0,
+            )
+        }),
+    )?;
+
+    let lever: Vec<(f64, f64)> = column("lever_select_deg")
+        .into_iter()
+        .zip(column("lever_shift_deg"))
+        .collect();
+    add(
+        "lever.png",
+        charts::render((700, 640), |area| {
+            charts::path(
+                area,
+                Labels {
+                    title: "gear lever's path in the gate plane",
+                    x: "select angle (°, across the gate)",
+                    y: "shift angle (°, along a slot)",
+                },
+                &lever,
+                2.0,
+            )
+        }),
+    )?;
+
+    let timeline = Timeline::of(data);
+    let height = 140 + 70 * timeline.rows.len() as u32;
+    add(
+        "timeline.png",
+        charts::render((1400, height), |area| timeline::draw(area, &timeline)),
+    )?;
+    Ok(files)
+}
+
+/// Reads the trace in `dir`, draws every plot and writes them into `out` (created if missing);
+/// the paths written, in [`plots`]'s order.
+pub fn plot_trace(
+    dir: &Path,
+    out: &Path,
+    limits: Option<&JointLimits>,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let data = read_trace(dir)?;
+    let files = plots(&data, limits)?;
+    if out.exists() && !out.is_dir() {
+        return Err(PlotError::file(out, "it is a file, not a folder"));
+    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| PlotError::file(out, format!("cannot create the folder: {e}")))?;
+    let mut written = Vec::new();
+    for file in files {
+        let path = out.join(&file.name);
+        std::fs::write(&path, &file.bytes)
+            .map_err(|e| PlotError::file(&path, format!("cannot write it: {e}")))?;
+        written.push(path);
+    }
+    Ok(written)
+}

@@ -1,0 +1,225 @@
+//! `chauffeur plot`'s library on real traces: a kinematic run's trace gives every plot but the
+//! joints' as a PNG of the stated size that is not blank; the same trace gives the same bytes;
+//! the timeline has a bar for every action in each of its limbs' rows; the wheel plot draws
+//! the reference only where the trace has one; and a broken trace is refused naming the file,
+//! line and column, leaving the output folder unwritten.
+
+use chauffeur_harness::plot::{plot_trace, plots, read_trace, JointLimits, Timeline, EVENTS_ROW};
+use chauffeur_harness::progress::PlainLines;
+use chauffeur_harness::{load_scenario, run_with, RunOptions, Trace};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("chauffeur-plot-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A kinematic run of a bundled scenario, traced into `dir`.
+fn trace_of(name: &str, dir: &Path) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../scenarios/runs")
+        .join(format!("{name}.toml"));
+    let scenario = load_scenario(&path).unwrap_or_else(|_| panic!("{name} loads"));
+    let mut trace = Trace::create(dir).expect("the trace folder");
+    let options = RunOptions {
+        wall_time: false,
+        ..RunOptions::default()
+    };
+    run_with(
+        &scenario,
+        &options,
+        &mut Vec::new(),
+        &mut PlainLines(|_: &str| {}),
+        Some(&mut trace),
+    )
+    .unwrap_or_else(|_| panic!("the run starts"));
+}
+
+/// A PNG's size and how many of its pixels are not white.
+fn inked(bytes: &[u8]) -> ((u32, u32), usize) {
+    let image = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
+        .expect("a PNG")
+        .to_rgb8();
+    let ink = image.pixels().filter(|p| p.0 != [255, 255, 255]).count();
+    (image.dimensions(), ink)
+}
+
+#[test]
+fn a_kinematic_trace_gives_every_plot_but_the_joints_and_the_same_bytes_twice() {
+    let dir = scratch("kinematic");
+    trace_of("lane_change", &dir);
+    let out = dir.join("plots");
+    let written = plot_trace(&dir, &out, None).expect("the plots");
+    let names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "wheel.png",
+            "squeeze.png",
+            "pedals.png",
+            "lever.png",
+            "timeline.png"
+        ],
+        "no joint columns on the kinematic plant: no joint plots"
+    );
+    for path in &written {
+        let (size, ink) = inked(&std::fs::read(path).unwrap());
+        assert!(
+            size.0 >= 700 && size.1 >= 400,
+            "{}: {size:?}",
+            path.display()
+        );
+        // Axes, labels and lines: well above a blank canvas's none.
+        assert!(
+            ink > (size.0 * size.1 / 100) as usize,
+            "{}: {ink} pixels inked",
+            path.display()
+        );
+    }
+    let again = plots(&read_trace(&dir).unwrap(), None).unwrap();
+    for (path, plot) in written.iter().zip(&again) {
+        assert!(
+            std::fs::read(path).unwrap() == plot.bytes,
+            "{} differs between two drawings of one trace",
+            plot.name
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_timeline_has_a_bar_per_action_in_each_of_its_limbs_rows() {
+    let dir = scratch("timeline");
+    trace_of("parking", &dir);
+    let data = read_trace(&dir).expect("the trace");
+    let timeline = Timeline::of(&data);
+    let total: usize = data.actions.iter().map(|a| a.limbs.len().max(1)).sum();
+    let bars: usize = timeline.rows.iter().map(|(_, bars)| bars.len()).sum();
+    assert_eq!(bars, total);
+    let row = |name: &str| &timeline.rows.iter().find(|(n, _)| n == name).unwrap().1;
+    for action in &data.actions {
+        let rows: Vec<&str> = if action.limbs.is_empty() {
+            vec![EVENTS_ROW]
+        } else {
+            action.limbs.iter().map(String::as_str).collect()
+        };
+        for r in rows {
+            assert!(
+                row(r)
+                    .iter()
+                    .any(|b| b.start_s == action.start_s && Some(b.end_s) == action.end_s),
+                "{action:?} in {r}"
+            );
+        }
+    }
+    // In a row, a limb does one action at a time: its bars do not overlap.
+    for (name, bars) in &timeline.rows {
+        if name == EVENTS_ROW {
+            continue;
+        }
+        let mut sorted: Vec<(f64, f64)> = bars.iter().map(|b| (b.start_s, b.end_s)).collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for pair in sorted.windows(2) {
+            assert!(pair[1].0 >= pair[0].1 - 1e-9, "{name}: {pair:?} overlap");
+        }
+    }
+    assert!(timeline.faults.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn joint_columns_give_a_plot_per_limb_with_its_limits() {
+    // A trace with the physics plant's joint columns, made by hand (a physics run is slow):
+    // an arm joint and a leg joint.
+    let dir = scratch("joints");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut header = chauffeur_harness::plot::REQUIRED_COLUMNS.join(",");
+    header.push_str(",arm_left_4_joint_deg,leg_right_4_joint_deg");
+    let mut text = header + "\n";
+    for i in 0..50 {
+        let t = f64::from(i) * 0.01;
+        text.push_str(&format!(
+            "{t:.6},0,0,0,0,0,0,{:.6},{:.6}\n",
+            -30.0 * t,
+            60.0 * t
+        ));
+    }
+    std::fs::write(dir.join("signals.csv"), text).unwrap();
+    std::fs::write(dir.join("actions.jsonl"), "").unwrap();
+    std::fs::write(dir.join("commands.jsonl"), "").unwrap();
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/robot/reemc.urdf");
+    let limits = JointLimits::from_urdf(&urdf).expect("the URDF's limits");
+    assert!(limits.0.contains_key("arm_left_4_joint"));
+    let files = plots(&read_trace(&dir).unwrap(), Some(&limits)).unwrap();
+    let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "wheel.png",
+            "squeeze.png",
+            "joints_left_hand.png",
+            "joints_right_foot.png",
+            "pedals.png",
+            "lever.png",
+            "timeline.png"
+        ]
+    );
+    // The limits are drawn in red: the plot with them has red pixels, the one without none.
+    let red = |bytes: &[u8]| {
+        image::load_from_memory(bytes)
+            .unwrap()
+            .to_rgb8()
+            .pixels()
+            .filter(|p| p.0 == [214, 39, 40])
+            .count()
+    };
+    let without = plots(&read_trace(&dir).unwrap(), None).unwrap();
+    assert!(red(&files[2].bytes) > 500, "the limits drawn");
+    assert_eq!(red(&without[2].bytes), 0, "no limits without the URDF");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_broken_trace_is_refused_by_file_line_and_column_and_nothing_is_written() {
+    let dir = scratch("broken");
+    trace_of("start_off", &dir);
+    let signals = std::fs::read_to_string(dir.join("signals.csv")).unwrap();
+    let mut lines: Vec<String> = signals.lines().map(str::to_string).collect();
+    // The third row's wheel angle (the 14th column) is not a number.
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let wheel = header.iter().position(|c| *c == "wheel_angle_deg").unwrap();
+    let mut cells: Vec<String> = lines[3].split(',').map(str::to_string).collect();
+    let column = cells[..wheel].iter().map(|c| c.len() + 1).sum::<usize>() + 1;
+    cells[wheel] = "north".into();
+    lines[3] = cells.join(",");
+    std::fs::write(dir.join("signals.csv"), lines.join("\n") + "\n").unwrap();
+    let out = dir.join("plots");
+    let error = plot_trace(&dir, &out, None).expect_err("a broken trace");
+    assert_eq!(
+        error.to_string(),
+        format!(
+            "{}:4:{column}: `north` in column `wheel_angle_deg` is not a finite number",
+            dir.join("signals.csv").display()
+        )
+    );
+    assert!(!out.exists(), "nothing written");
+
+    // A missing file names itself; a folder that is no trace says so.
+    std::fs::remove_file(dir.join("actions.jsonl")).unwrap();
+    std::fs::write(dir.join("signals.csv"), signals).unwrap();
+    let error = plot_trace(&dir, &out, None).expect_err("no actions");
+    assert!(
+        error.to_string().starts_with(&format!(
+            "{}: cannot read it",
+            dir.join("actions.jsonl").display()
+        )),
+        "{error}"
+    );
+    let error = plot_trace(&dir.join("nowhere"), &out, None).expect_err("no folder");
+    assert!(error.to_string().contains("not a trace folder"), "{error}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
