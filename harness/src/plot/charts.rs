@@ -18,8 +18,6 @@ pub struct Series {
     pub name: String,
     /// Its colour.
     pub color: RGBColor,
-    /// Its line's width, pixels.
-    pub width: u32,
     /// `(x, y)` in order.
     pub points: Vec<(f64, f64)>,
 }
@@ -30,14 +28,8 @@ impl Series {
         Series {
             name: name.into(),
             color,
-            width: 2,
             points: x.iter().copied().zip(y.iter().copied()).collect(),
         }
-    }
-
-    /// The same, drawn `width` pixels wide.
-    pub fn width(self, width: u32) -> Series {
-        Series { width, ..self }
     }
 
     /// The runs of finite points.
@@ -57,6 +49,10 @@ impl Series {
         segments
     }
 }
+
+/// The lines' width, pixels: plotters drops the steepest pieces of wider lines (a lever
+/// moving along a slot, a force's jump), so every line is one pixel.
+const LINE_PX: u32 = 1;
 
 /// The colours of successive series.
 pub const PALETTE: [RGBColor; 8] = [
@@ -152,7 +148,7 @@ pub fn lines(
         .label_style(("sans-serif", 14))
         .draw()?;
     for s in series {
-        let (color, width) = (s.color, s.width);
+        let (color, width) = (s.color, LINE_PX);
         let mut first = true;
         for segment in s.segments() {
             let drawn = chart.draw_series(LineSeries::new(segment, color.stroke_width(width)))?;
@@ -205,13 +201,10 @@ pub fn path(
     let series = Series {
         name: String::new(),
         color: PALETTE[0],
-        width: 2,
         points: kept,
     };
-    // One pixel wide: plotters drops wider lines' exactly vertical pieces (a lever moving
-    // along a slot is one).
     for segment in series.segments() {
-        chart.draw_series(LineSeries::new(segment, PALETTE[0].stroke_width(1)))?;
+        chart.draw_series(LineSeries::new(segment, PALETTE[0].stroke_width(LINE_PX)))?;
     }
     let finite: Vec<(f64, f64)> = points
         .iter()
@@ -293,11 +286,10 @@ pub fn joint_panels(
         let series = Series {
             name: panel.name.clone(),
             color: PALETTE[0],
-            width: 2,
             points: panel.points.clone(),
         };
         for segment in series.segments() {
-            chart.draw_series(LineSeries::new(segment, PALETTE[0].stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(segment, PALETTE[0].stroke_width(LINE_PX)))?;
         }
     }
     Ok(())

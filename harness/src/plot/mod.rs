@@ -124,21 +124,26 @@ pub fn plots(data: &TraceData, limits: Option<&JointLimits>) -> Result<Vec<PlotF
         Ok(())
     };
 
+    // The angle and its reference above; below, the tracking error (measured less the
+    // reference, only while a turn runs), where a disagreement too small to see above shows.
+    let measured = column("wheel_angle_deg");
+    let reference = column("wheel_reference_deg");
+    let error: Vec<f64> = measured
+        .iter()
+        .zip(&reference)
+        .map(|(m, r)| m - r)
+        .collect();
     let wheel = [
-        // The measured angle wide, the reference thin over it: both show where they agree.
-        Series::of("measured", PALETTE[0], time, &column("wheel_angle_deg")).width(5),
-        Series::of(
-            "reference (while a turn runs)",
-            PALETTE[1],
-            time,
-            &column("wheel_reference_deg"),
-        ),
+        Series::of("measured", PALETTE[0], time, &measured),
+        Series::of("reference (while a turn runs)", PALETTE[1], time, &reference),
     ];
+    let tracking = [Series::of("measured − reference", PALETTE[3], time, &error)];
     add(
         "wheel.png",
-        charts::render(SIZE, |area| {
+        charts::render((SIZE.0, SIZE.1 + 260), |area| {
+            let (top, bottom) = area.split_vertically(SIZE.1);
             charts::lines(
-                area,
+                &top,
                 Labels {
                     title: "wheel angle: reference against measured",
                     x: "time (s)",
@@ -146,6 +151,16 @@ pub fn plots(data: &TraceData, limits: Option<&JointLimits>) -> Result<Vec<PlotF
                 },
                 &wheel,
                 2.0,
+            )?;
+            charts::lines(
+                &bottom,
+                Labels {
+                    title: "tracking error",
+                    x: "time (s)",
+                    y: "error (°)",
+                },
+                &tracking,
+                0.5,
             )
         }),
     )?;
