@@ -135,7 +135,12 @@ pub fn plots(data: &TraceData, limits: Option<&JointLimits>) -> Result<Vec<PlotF
         .collect();
     let wheel = [
         Series::of("measured", PALETTE[0], time, &measured),
-        Series::of("reference (while a turn runs)", PALETTE[1], time, &reference),
+        Series::of(
+            "reference (while a turn runs)",
+            PALETTE[1],
+            time,
+            &reference,
+        ),
     ];
     let tracking = [Series::of("measured − reference", PALETTE[3], time, &error)];
     add(

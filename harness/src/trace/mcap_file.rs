@@ -16,7 +16,8 @@
 //! - `/log` — `foxglove.Log`: each command's line (the JSON of `commands.jsonl`), each finished
 //!   action and each fault, as they happen.
 //!
-//! The file is finished (summary, footer) when the trace is dropped; a run that stops still
+//! Chunks are zstd-compressed (what Foxglove reads; ~1/10 of the JSON's size). The file is
+//! finished (summary, footer) when the trace is dropped; a run that stops still
 //! finishes it, as the trace is dropped when the run returns.
 //!
 //! Not here: what the plant gives (`pose.rs`), the text files (`mod.rs`).
@@ -132,8 +133,13 @@ impl McapTrace {
     /// Creates (or truncates) `path` and writes its header, schemas and channels.
     pub fn create(path: &Path) -> Result<McapTrace, String> {
         let file = File::create(path).map_err(|e| format!("cannot create the file: {e}"))?;
+        // zstd at its default level on the writing thread: the run's own thread does the work
+        // (no pool on a machine the run shares), and the bytes do not depend on how many
+        // cores a machine has.
         let options = mcap::WriteOptions::new()
-            .compression(None)
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(0)
+            .compression_threads(0)
             .profile("")
             .library("chauffeur");
         let mut writer = options
