@@ -14,7 +14,7 @@ pub fn run(trace: &Path, out: Option<&Path>, robot: Option<&Path>) -> Result<Exi
     let limits = robot
         .map(JointLimits::from_urdf)
         .transpose()
-        .map_err(|e| Failure::Message(format!("chauffeur plot: {e}")))?;
+        .map_err(|e| Failure::Message(e.to_string()))?;
     if limits.is_none() && trace.join("signals.csv").is_file() {
         let header = std::fs::read_to_string(trace.join("signals.csv"))
             .ok()
@@ -28,8 +28,8 @@ pub fn run(trace: &Path, out: Option<&Path>, robot: Option<&Path>) -> Result<Exi
     }
     let default_out = trace.join("plots");
     let out = out.unwrap_or(&default_out);
-    let written = plot_trace(trace, out, limits.as_ref())
-        .map_err(|e| Failure::Message(format!("chauffeur plot: {e}")))?;
+    let written =
+        plot_trace(trace, out, limits.as_ref()).map_err(|e| Failure::Message(e.to_string()))?;
     let stdout = std::io::stdout();
     let mut stdout = stdout.lock();
     for path in written {

@@ -95,7 +95,8 @@ fn control_color(control: &str) -> RGBColor {
 /// Draws `timeline` on `area`.
 pub fn draw(area: &DrawingArea<BitMapBackend<'_>, Shift>, timeline: &Timeline) -> DrawResult<()> {
     let n = timeline.rows.len();
-    let x1 = timeline.end_s.max(1e-3) * 1.02;
+    // Room past the run's end for the legend, which would hide bars anywhere else.
+    let x1 = timeline.end_s.max(1e-3) * 1.16;
     let mut chart = ChartBuilder::on(area)
         .caption(
             "timeline: a bar per action, one row per limb",
