@@ -762,11 +762,12 @@ impl crate::trace::TracedPlant for PhysicsPlant {
     }
 
     /// Every actuated joint (its angle and speed from the multibody; no effort: Rapier keeps
-    /// no multibody motor impulse), every link body by its URDF name (links Rapier merged
-    /// into their parent are absent: a viewer places them by their fixed joints) and each
-    /// mechanism's moving body, in the world's frame, which is the car's.
+    /// no multibody motor impulse), every link body by its URDF name, in its parent link's
+    /// frame (the root in the world's, which is the car's; links Rapier merged into their
+    /// parent are absent: a viewer places them by their fixed joints), and each mechanism's
+    /// moving body in the car's frame.
     fn pose(&self, pose: &mut crate::trace::PlantPose) {
-        use crate::trace::{FrameSample, JointSample};
+        use crate::trace::{relative_pose, FrameSample, JointSample};
         let world = &self.world;
         for joint in world.body.joints() {
             let state =
@@ -787,22 +788,72 @@ impl crate::trace::TracedPlant for PhysicsPlant {
                 effort_nm: None,
             });
         }
-        let frame = |name: String, handle: rapier3d::prelude::RigidBodyHandle| {
+        let world_pose = |handle: rapier3d::prelude::RigidBodyHandle| {
             let body = &world.world.bodies[handle];
             let (p, q) = (body.translation(), body.rotation());
+            (
+                [p.x as f64, p.y as f64, p.z as f64],
+                [q.x as f64, q.y as f64, q.z as f64, q.w as f64],
+            )
+        };
+        let frame = |name: String, handle: rapier3d::prelude::RigidBodyHandle| {
+            let (translation_m, rotation_xyzw) = world_pose(handle);
             FrameSample {
                 name,
-                translation_m: [p.x as f64, p.y as f64, p.z as f64],
-                rotation_xyzw: [q.x as f64, q.y as f64, q.z as f64, q.w as f64],
+                parent: None,
+                translation_m,
+                rotation_xyzw,
             }
         };
-        let mut links: Vec<FrameSample> = world
+        let joints = &world.world.multibody_joints;
+        // A link's parent body in its multibody: its URDF parent link, or for a leg's root
+        // a fixed copy of the pelvis (unnamed, at the root link's pose).
+        let parent_body = |handle: rapier3d::prelude::RigidBodyHandle| {
+            let id = joints.rigid_body_link(handle)?;
+            let multibody = joints.get_multibody(id.multibody)?;
+            let parent = multibody.link(id.id)?.parent_id()?;
+            Some(multibody.link(parent)?.rigid_body_handle())
+        };
+        let named: Vec<(String, rapier3d::prelude::RigidBodyHandle)> = world
             .world
             .bodies
             .iter()
-            .filter_map(|(handle, _)| {
-                let name = world.body.link_name(handle)?;
-                Some(frame(name.to_string(), handle))
+            .filter_map(|(handle, _)| Some((world.body.link_name(handle)?.to_string(), handle)))
+            .collect();
+        // An unnamed parent body is a fixed copy of a link (a leg's pelvis, an arm's locked
+        // torso) at that link's pose: it stands for the named body it coincides with.
+        let same_pose = |a: rapier3d::prelude::RigidBodyHandle, b| {
+            let ((pa, qa), (pb, qb)) = (world_pose(a), world_pose(b));
+            let near = |x: &[f64], y: &[f64], tolerance: f64| {
+                x.iter().zip(y).all(|(u, v)| (u - v).abs() < tolerance)
+            };
+            let flipped = qb.map(|c| -c);
+            near(&pa, &pb, 1e-6) && (near(&qa, &qb, 1e-6) || near(&qa, &flipped, 1e-6))
+        };
+        let mut links: Vec<FrameSample> = named
+            .iter()
+            .map(|(name, handle)| {
+                let parent =
+                    parent_body(*handle).and_then(|body| match world.body.link_name(body) {
+                        Some(parent) => Some((parent.to_string(), body)),
+                        None => named
+                            .iter()
+                            .find(|(other, candidate)| other != name && same_pose(body, *candidate))
+                            .map(|(other, candidate)| (other.clone(), *candidate)),
+                    });
+                match parent {
+                    Some((parent, body)) => {
+                        let (translation_m, rotation_xyzw) =
+                            relative_pose(world_pose(body), world_pose(*handle));
+                        FrameSample {
+                            name: name.clone(),
+                            parent: Some(parent),
+                            translation_m,
+                            rotation_xyzw,
+                        }
+                    }
+                    None => frame(name.clone(), *handle),
+                }
             })
             .collect();
         // By name: the order a viewer lists them in, the same whatever Rapier's arena does.

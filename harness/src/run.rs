@@ -26,7 +26,7 @@
 //! Not here: the plants themselves ([`crate::physics_plant`], the interpreter's kinematic
 //! plant), the sensor-aware policy's scoring ([`crate::policy`]; the run only refreshes the
 //! snapshot it reads), the model's violations (the grammar's business, `chauffeur generate`
-//! prints them), the trace's formats (`trace.rs`).
+//! prints them), the trace's formats (`trace/`).
 
 use crate::physics_plant::{PhysicsPlant, PhysicsPlantConfig};
 use crate::policy::{ArmReach, GraspMargins, PlantSnapshot, SensorPolicy, SharedSnapshot};

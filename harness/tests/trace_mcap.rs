@@ -414,6 +414,49 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
     for hand in ["arm_left_7_link", "arm_right_7_link"] {
         assert!(links.iter().any(|l| l == hand), "{hand} among {links:?}");
     }
+    // Each link from its URDF parent link (the root from `car`), as a URDF viewer chains
+    // them; a revolute joint keeps its child's origin at the joint's origin in the parent
+    // whatever its angle, so every link's offset from its parent is the URDF's, to 1 mm.
+    // (Checked at mid-run, with the limbs away from their seated posture.)
+    for t in tf[tf.len() / 2].json["transforms"].as_array().unwrap() {
+        let child = t["child_frame_id"].as_str().unwrap();
+        let parent = t["parent_frame_id"].as_str().unwrap();
+        match urdf.joints.iter().find(|j| j.child.link == child) {
+            Some(joint) if joint.parent.link == parent => {
+                let offset = &t["translation"];
+                for (axis, expected) in ["x", "y", "z"].iter().zip(joint.origin.xyz.0) {
+                    let got = offset[axis].as_f64().unwrap();
+                    assert!(
+                        (got - expected).abs() < 1e-3,
+                        "{child}: {offset} against the URDF's {:?}",
+                        joint.origin.xyz.0
+                    );
+                }
+            }
+            // A link whose parent Rapier merged (a palm under the fixed wrist chain) hangs
+            // from the nearest ancestor with a body.
+            Some(joint) => {
+                let mut ancestor = joint.parent.link.as_str();
+                loop {
+                    let up = urdf
+                        .joints
+                        .iter()
+                        .find(|j| j.child.link == ancestor)
+                        .unwrap_or_else(|| panic!("{child}'s parent {parent} is no ancestor"));
+                    assert!(
+                        matches!(up.joint_type, urdf_rs::JointType::Fixed),
+                        "{child} skips the moving joint {}",
+                        up.name
+                    );
+                    ancestor = up.parent.link.as_str();
+                    if ancestor == parent {
+                        break;
+                    }
+                }
+            }
+            None => assert_eq!(parent, "car", "{child} is a root or a control"),
+        }
+    }
     for m in &tf {
         assert_eq!(frames_of(m), first);
         for t in m.json["transforms"].as_array().unwrap() {

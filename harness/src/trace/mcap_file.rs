@@ -7,9 +7,10 @@
 //! - `/joint_states` — the robot's joints as ROS 2 `sensor_msgs/msg/JointState` has them
 //!   (`header`, `name`, `position` rad, `velocity` rad/s, `effort` N·m, empty when the plant
 //!   does not know it); none on a plant without a robot;
-//! - `/tf` — `foxglove.FrameTransforms`: one `foxglove.FrameTransform` from `car` to every
-//!   frame the plant gives (the robot's links by their URDF names, each control's moving part,
-//!   or on the kinematic plant the limbs' end points and the wheel);
+//! - `/tf` — `foxglove.FrameTransforms`: one `foxglove.FrameTransform` per frame the plant
+//!   gives — the robot's links by their URDF names, each from its parent link (the root from
+//!   `car`), as a URDF viewer chains them; each control's moving part from `car`; on the
+//!   kinematic plant the limbs' end points and the wheel, from `car`;
 //! - `/wheel_angle` — the wheel's angle and the running turn's reference, degrees;
 //! - `/grasp_forces` — each limb's contact force and the squeeze between the hands, N;
 //! - `/signals` — every column of `signals.csv`, by name (what Foxglove's Plot panel reads);
@@ -275,7 +276,7 @@ impl McapTrace {
                 let [qx, qy, qz, qw] = frame.rotation_xyzw;
                 json!({
                     "timestamp": stamp,
-                    "parent_frame_id": CAR_FRAME,
+                    "parent_frame_id": frame.parent.as_deref().unwrap_or(CAR_FRAME),
                     "child_frame_id": frame.name,
                     "translation": { "x": number(x), "y": number(y), "z": number(z) },
                     // Rotations to 1e-9: at 1e-6 a quaternion is visibly not unit.

@@ -37,7 +37,8 @@ mod pose;
 
 pub use mcap_file::TOPICS as MCAP_TOPICS;
 pub use pose::{
-    axis_angle_xyzw, limb_and_wheel_frames, FrameSample, JointSample, PlantPose, CAR_FRAME,
+    axis_angle_xyzw, limb_and_wheel_frames, relative_pose, FrameSample, JointSample, PlantPose,
+    CAR_FRAME,
 };
 
 /// A plant that can say what it is doing, a row per control period: the signals a trace
