@@ -23,8 +23,11 @@
 //! - [`run`](mod@run): a scenario run on its plant — commands reacted as they arrive, planned
 //!   and executed a control period at a time — and its JSON records (one line per command,
 //!   a summary);
-//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz) and the
-//!   [`TracedPlant`] seam through which a plant gives its signal columns;
+//! - [`trace`]: `--trace DIR`'s files (commands, actions, signals at 100 Hz, and `trace.mcap`
+//!   for Foxglove) and the [`TracedPlant`] seam through which a plant gives its signal
+//!   columns and its pose;
+//! - [`plot`]: `chauffeur plot`'s PNGs of a trace (the wheel, the squeeze, joints against
+//!   their limits, pedals, the lever's path, a timeline of the actions per limb);
 //! - [`progress`]: progress on standard error (plain lines, or a bar on a terminal);
 //! - [`work`]: the controller cycle's work, counted per control period;
 //! - [`sweep`]: robustness sweeps — the sweep file, its grid and shards, the parallel,
@@ -40,6 +43,7 @@ pub mod fuzz;
 pub mod geometry;
 pub mod invariants;
 pub mod physics_plant;
+pub mod plot;
 pub mod policy;
 pub mod progress;
 pub mod run;

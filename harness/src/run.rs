@@ -26,7 +26,7 @@
 //! Not here: the plants themselves ([`crate::physics_plant`], the interpreter's kinematic
 //! plant), the sensor-aware policy's scoring ([`crate::policy`]; the run only refreshes the
 //! snapshot it reads), the model's violations (the grammar's business, `chauffeur generate`
-//! prints them), the trace's formats (`trace.rs`).
+//! prints them), the trace's formats (`trace/`).
 
 use crate::physics_plant::{PhysicsPlant, PhysicsPlantConfig};
 use crate::policy::{ArmReach, GraspMargins, PlantSnapshot, SensorPolicy, SharedSnapshot};
@@ -483,7 +483,8 @@ fn trace_signals(
     let grouped = turns.iter().any(|(turn, _)| turn.hands().len() > 1);
     let squeeze = grouped.then(|| plant.squeeze_force_n()).flatten();
     row.push(squeeze.unwrap_or(f64::NAN));
-    trace.signal_row(now, row)
+    trace.signal_row(now, row)?;
+    trace.plant_pose(plant)
 }
 
 /// The columns [`trace_signals`] adds after the plant's.
