@@ -95,6 +95,12 @@ pub fn run(file: &Path, flags: Flags) -> Result<ExitCode, Failure> {
                 RunFailure::Output(error) => Failure::from(error),
             }
         })?;
+    // The text files are flushed line by line; trace.mcap is written whole at its end.
+    if let Some(trace) = trace {
+        trace
+            .finish()
+            .map_err(|e| Failure::Message(format!("cannot finish the trace's trace.mcap: {e}")))?;
+    }
     Ok(if outcome.summary.success {
         ExitCode::SUCCESS
     } else {
