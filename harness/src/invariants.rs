@@ -415,9 +415,8 @@ pub fn schedule_order_kept(plan: &Plan, execution: &Execution) -> Checked {
 /// period may do.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct WorkBounds {
-    /// Reactions: a command arrives once the one before has finished, so one a period; and
-    /// the end of input comes in the same period as a command whose task has no action (the
-    /// cockpit's `Finish` from the start), so two.
+    /// Reactions: the run reacts to at most one command a period (the end of input counts as
+    /// one), whatever arrives together or after ignored commands.
     pub reactions: usize,
     /// Modules stepped (two per limb: the one finishing and the next starting).
     pub modules_stepped: usize,
@@ -435,10 +434,10 @@ pub struct WorkBounds {
 
 impl Default for WorkBounds {
     /// The bounds `harness/tests/trace.rs` holds the bundled scenarios to, for four limbs
-    /// (and two reactions, see [`WorkBounds::reactions`]).
+    /// (and one reaction, see [`WorkBounds::reactions`]).
     fn default() -> WorkBounds {
         WorkBounds {
-            reactions: 2,
+            reactions: 1,
             modules_stepped: 2 * 4,
             modules_started: 2 * 4,
             executor_rounds: 4,

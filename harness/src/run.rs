@@ -4,8 +4,9 @@
 //! by the [`SystemGenerator`] with the scenario's policy, planned
 //! ([`PlannedTask::from_reaction`]) and pushed to the [`Executor`], which starts and steps
 //! the execution modules and advances the plant. A command with `at_s` arrives then; one
-//! without, at the first period after the previous command's task has finished (at once if
-//! the previous was ignored). The end of input comes the same way after the last command:
+//! without, at the first period after the previous command's task has finished (the next
+//! period if the previous was ignored): one reaction a period, the paper's syntactic cycle.
+//! The end of input comes the same way after the last command:
 //! the generator finishes and what it emits runs as one more task. An ignored command is reported with its
 //! reason, as `chauffeur generate` does, and the run goes on; a fault stops it; so does
 //! reaching `stop_after_s` with work left (a timeout).
@@ -673,6 +674,7 @@ pub fn run_with(
             }
         }
         // Arrivals.
+        let mut reacted = false;
         while next < commands.len() {
             let command = &commands[next];
             let due = match command.at_s {
@@ -767,9 +769,15 @@ pub fn run_with(
                     n_lines += 1;
                 }
             }
+            // One reaction a control period, as the paper's syntactic cycle: commands that
+            // arrive together (several `at_s` at once, or after ignored ones) are reacted to in
+            // the periods that follow, so that a period's work stays bounded whatever arrives.
+            reacted = true;
+            break;
         }
         // The end of input comes as a command without `at_s` would.
         if next == commands.len()
+            && !reacted
             && !finished_input
             && previous_task.is_none_or(|task| executor.task_finished(task))
         {
@@ -826,8 +834,9 @@ pub fn run_with(
         match step {
             Progress::Busy => {}
             Progress::Stopped => break RunEnd::Fault,
-            // Everything has arrived and finished: what is left is writing it.
-            Progress::Idle if next == commands.len() => continue,
+            // Everything has arrived and finished: what is left is writing it (and the end of
+            // input, unless a command was reacted to this period: then it waits for the next).
+            Progress::Idle if next == commands.len() && !(reacted && !finished_input) => continue,
             Progress::Idle => {
                 // Waiting for a command to arrive: time goes on, the limbs hold still.
                 let events = plant.advance(dt);

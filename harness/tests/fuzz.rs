@@ -308,6 +308,18 @@ fn the_shipped_cockpit_keeps_every_invariant_over_random_streams() {
         })
         .max();
     assert!(longest >= Some(10), "{out}");
+    // With invalid commands mixed in, every invariant still holds, the cycle's work too: the
+    // run reacts to one command a period, so ignored ones in a row do not pile up in one
+    // (before, `StartOff StartOff` gave two reactions in the period the second was ignored).
+    let config = FuzzConfig {
+        cases: 48,
+        seed: 3,
+        invalid_rate: 0.3,
+        ..FuzzConfig::default()
+    };
+    let (report, out) = fuzz_system(&cockpit_system(), &config);
+    assert!(report.failure.is_none(), "{out}");
+    assert_eq!(report.cases_run, 48);
 }
 
 #[test]
