@@ -836,7 +836,7 @@ pub fn run_with(
             Progress::Stopped => break RunEnd::Fault,
             // Everything has arrived and finished: what is left is writing it (and the end of
             // input, unless a command was reacted to this period: then it waits for the next).
-            Progress::Idle if next == commands.len() && !(reacted && !finished_input) => continue,
+            Progress::Idle if next == commands.len() && (finished_input || !reacted) => continue,
             Progress::Idle => {
                 // Waiting for a command to arrive: time goes on, the limbs hold still.
                 let events = plant.advance(dt);
