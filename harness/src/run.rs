@@ -674,16 +674,18 @@ pub fn run_with(
             }
         }
         // Arrivals.
-        let mut reacted = false;
-        while next < commands.len() {
-            let command = &commands[next];
-            let due = match command.at_s {
+        let due = commands
+            .get(next)
+            .is_some_and(|command| match command.at_s {
                 Some(at_s) => now + ARRIVAL_EPSILON_S >= at_s,
                 None => previous_task.is_none_or(|task| executor.task_finished(task)),
-            };
-            if !due {
-                break;
-            }
+            });
+        // One reaction a control period, as the paper's syntactic cycle: commands that arrive
+        // together (several `at_s` at once, or after ignored ones) are reacted to in the
+        // periods that follow, so that a period's work stays bounded whatever arrives.
+        let reacted = due;
+        if due {
+            let command = &commands[next];
             next += 1;
             snapshot.borrow_mut().refresh(plant.as_ref(), bindings);
             let reaction = match generator.react(&command.name) {
@@ -769,11 +771,6 @@ pub fn run_with(
                     n_lines += 1;
                 }
             }
-            // One reaction a control period, as the paper's syntactic cycle: commands that
-            // arrive together (several `at_s` at once, or after ignored ones) are reacted to in
-            // the periods that follow, so that a period's work stays bounded whatever arrives.
-            reacted = true;
-            break;
         }
         // The end of input comes as a command without `at_s` would.
         if next == commands.len()
