@@ -77,7 +77,7 @@ pub struct FuzzConfig {
     pub weights: BTreeMap<String, u32>,
     /// The executor's timing.
     pub timing: Timing,
-    /// Each case's time limit, simulated s.
+    /// Each case's time limit, simulated s (no longer than the disturbance lasts, if any).
     pub stop_after_s: f64,
     /// The invariants checked, in [`Invariant::ALL`]'s order.
     pub invariants: Vec<Invariant>,
@@ -112,6 +112,8 @@ pub struct FuzzTarget {
     inputs: FuzzInputs,
     scenario: Scenario,
     oracle: GrammarOracle,
+    /// Each case's time limit: the configuration's, no longer than the disturbance lasts.
+    stop_after_s: f64,
 }
 
 impl std::fmt::Debug for FuzzTarget {
@@ -139,6 +141,7 @@ fn absolute(path: &Path) -> PathBuf {
 fn scenario_text(
     inputs: &FuzzInputs,
     config: &FuzzConfig,
+    stop_after_s: f64,
     seed: u64,
     policy: DrawPolicy,
     commands: &[&str],
@@ -162,7 +165,7 @@ fn scenario_text(
         },
         crate::scenario::timing_name(config.timing),
         inputs.plant.as_str(),
-        config.stop_after_s
+        stop_after_s
     ));
     for command in commands {
         text.push_str(&format!("\n[[command]]\nname = {}\n", toml_string(command)));
@@ -179,14 +182,31 @@ pub fn load_target(inputs: &FuzzInputs, config: &FuzzConfig) -> Result<FuzzTarge
         .ok()
         .and_then(|g| g.planner_commands().into_iter().next())
         .unwrap_or_default();
+    // A run may not outlast its disturbance (`H007`): the cases stop when the road ends.
+    let stop_after_s = match &inputs.disturbance {
+        Some(path) => {
+            let disturbance = load_disturbance(path, 1, DISTURBANCE_STEP_S)
+                .map_err(|e| vec![(e.file().clone(), e.diagnostic().clone())])?;
+            config.stop_after_s.min(disturbance.duration_s())
+        }
+        None => config.stop_after_s,
+    };
     let path = inputs.system.with_extension("fuzz.toml");
-    let text = scenario_text(inputs, config, 1, DrawPolicy::Random, &[&first]);
+    let text = scenario_text(
+        inputs,
+        config,
+        stop_after_s,
+        1,
+        DrawPolicy::Random,
+        &[&first],
+    );
     let scenario = parse_scenario(&path, &text)?;
     let oracle = GrammarOracle::new(&scenario.system);
     Ok(FuzzTarget {
         inputs: inputs.clone(),
         scenario,
         oracle,
+        stop_after_s,
     })
 }
 
@@ -245,7 +265,7 @@ impl FuzzTarget {
         }
         scenario.seed = stream.seed;
         scenario.timing = config.timing;
-        scenario.stop_after_s = config.stop_after_s;
+        scenario.stop_after_s = self.stop_after_s;
         let options = RunOptions {
             timing: None,
             policy: Some(match stream.policy {
@@ -318,6 +338,7 @@ impl FuzzTarget {
         scenario_text(
             &self.inputs,
             config,
+            self.stop_after_s,
             stream.seed,
             stream.policy,
             &stream.names(),

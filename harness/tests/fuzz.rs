@@ -473,3 +473,25 @@ fn a_short_stream_keeps_every_invariant_on_the_physics_plant() {
     assert!(report.failure.is_none(), "{out}");
     assert_eq!(report.cases_run, 2);
 }
+
+#[test]
+fn a_disturbance_caps_the_cases_time_limit_at_its_length() {
+    // road_class_c lasts 600 s, less than the default 1800 s limit: the cases stop with the
+    // road instead of being refused for outlasting it (H007).
+    let mut with_road = inputs(&cockpit_system());
+    with_road.disturbance = Some(root().join("scenarios/disturbances/road_class_c.toml"));
+    let config = FuzzConfig {
+        cases: 4,
+        seed: 5,
+        ..FuzzConfig::default()
+    };
+    assert!(config.stop_after_s > 600.0);
+    let mut target = load_target(&with_road, &config).expect("the inputs load");
+    let mut out = Vec::new();
+    let report = fuzz(&mut target, &config, &mut out, &mut Quiet).expect("fuzzing runs");
+    assert!(
+        report.failure.is_none(),
+        "{}",
+        String::from_utf8_lossy(&out)
+    );
+}

@@ -78,7 +78,7 @@ impl HandbrakeWork {
             return Status::Failed(fault);
         }
         let unfinished = self.finished(plant);
-        if self.clock.progress_s() + 1e-9 >= self.planned_s() && unfinished.is_none() {
+        if elapsed_s + 1e-9 >= self.planned_s() && unfinished.is_none() {
             return Status::Done;
         }
         if let (true, Some(mismatch)) =

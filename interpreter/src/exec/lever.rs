@@ -116,8 +116,7 @@ impl LeverShift {
         let lever = plant.controls().lever;
         let in_detent = (lever.shift_rad - self.goal.1).abs() <= self.detent_rad
             && (lever.select_rad - self.goal.0).abs() <= plant.geometry().gate_width_rad();
-        if self.clock.progress_s() + 1e-9 >= self.planned_s && in_detent && lever.gear == self.gear
-        {
+        if elapsed_s + 1e-9 >= self.planned_s && in_detent && lever.gear == self.gear {
             return Status::Done;
         }
         if elapsed_s > self.planned_s + TIMEOUT_MARGIN_S {

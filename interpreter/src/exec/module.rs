@@ -26,23 +26,21 @@ pub const TIMEOUT_MARGIN_S: f64 = 0.5;
 /// How far along its reference a held mechanism's motion (lever, stalk, handbrake) is, s.
 /// The time along the reference stands still while the hand pushes harder than the plant's
 /// push limit ([`Plant::push_force_limit_n`]): the reference waits for the mechanism instead
-/// of dragging the hand on until its grip slips. The action's own time still runs, so a
-/// mechanism that never gives way times out.
+/// of dragging the hand on until its grip slips. Only where the reference points: an action
+/// is done on its own time and the mechanism's state (a mechanism that snapped into its
+/// detent ahead of a waiting reference is done), and one that never gives way times out.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct ReferenceClock {
     progress_s: f64,
 }
 
 impl ReferenceClock {
-    /// The time along the reference so far, s.
-    pub(super) fn progress_s(&self) -> f64 {
-        self.progress_s
-    }
-
     /// One period: the time along the reference where the coming period ends, advanced by
-    /// `dt_s` unless the hand pushes past the limit.
+    /// `dt_s` unless the hand pushes past the limit (a force that is not a number does not
+    /// hold it back).
     pub(super) fn tick(&mut self, plant: &dyn Plant, limb: Limb, dt_s: f64) -> f64 {
-        if plant.contact_force_n(limb) <= plant.push_force_limit_n() {
+        let pushing_past = plant.contact_force_n(limb) > plant.push_force_limit_n();
+        if !pushing_past {
             self.progress_s += dt_s;
         }
         self.progress_s

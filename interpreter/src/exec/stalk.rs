@@ -49,7 +49,7 @@ impl StalkMove {
             return Status::Failed(fault);
         }
         let detent = plant.controls().stalk;
-        if self.clock.progress_s() + 1e-9 >= self.planned_s() && detent == Some(self.to) {
+        if elapsed_s + 1e-9 >= self.planned_s() && detent == Some(self.to) {
             return Status::Done;
         }
         if elapsed_s > self.planned_s() + TIMEOUT_MARGIN_S {
