@@ -1,6 +1,6 @@
 //! The physics plant: the interpreter's [`Plant`] on the Rapier [`SeatedWorld`] — REEM-C's
 //! arms and legs, driven by their motors, working the cockpit's mechanisms through grasps and
-//! contact, 1 kHz physics under 100 Hz control.
+//! contact, 2 ms physics steps ([`WorldConfig::closed_loop`]) under 100 Hz control.
 //!
 //! Each [`Plant::advance`] of a control period: the limbs' commands turned into the world's
 //! (a hand's point or a control reference becomes a task-space target for the hand's IK, a

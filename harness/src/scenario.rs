@@ -44,7 +44,8 @@ use toml::Spanned;
 /// scenario, its stream, or a file it names), in the order found.
 pub type ScenarioErrors = Vec<(SourceFile, Diagnostic)>;
 
-/// The step the disturbance is sampled at, s: the physics world's (1 kHz).
+/// The step the disturbance is sampled at, s (1 kHz: the physics world's default step, and
+/// finer than the closed loop's 2 ms one, which reads the sample nearest its time).
 pub const DISTURBANCE_STEP_S: f64 = 0.001;
 
 /// The longest run a scenario may ask for, s (a day).
