@@ -294,6 +294,7 @@ impl PhysicsPlant {
         let reading = self.controls();
         let g = &self.geometry;
         let (a, b) = (g.gate_angle_rad, g.shift_angle_rad);
+        let pawl_rad = self.world.handbrake_ratchet_rad();
         let bias = &mut self.limbs[limb.index()].reference_bias;
         let gain = match reference {
             ControlReference::Handbrake { .. } => HANDBRAKE_INTEGRAL,
@@ -325,8 +326,15 @@ impl PhysicsPlant {
                 let error = angle_rad - reading.handbrake.angle_rad;
                 let (da, _) = integrate((error, 0.0), (0.6, 0.0));
                 // Never past the lever's stops: pushed against one, the bias would wind up
-                // until the grip slips (measured: at the top of the travel).
-                g.handbrake_grip((angle_rad + da).clamp(0.0, g.handbrake_travel_rad))
+                // until the grip slips (measured: at the top of the travel). Nor below the
+                // tooth the pawl holds: a lever pulled up that catches a tooth ahead of its
+                // reference cannot come back to it, and the hand pushing it into the pawl
+                // took 240 N and slipped (measured); the bias is kept from winding there.
+                let floor = pawl_rad.clamp(0.0, g.handbrake_travel_rad);
+                if angle_rad + da < floor {
+                    bias.0 = floor - angle_rad;
+                }
+                g.handbrake_grip((angle_rad + da).clamp(floor, g.handbrake_travel_rad))
             }
             ControlReference::Travel(_) => return None,
         })
@@ -868,60 +876,42 @@ impl crate::trace::TracedPlant for PhysicsPlant {
                 rotation_xyzw,
             }
         };
-        let joints = &world.world.multibody_joints;
-        // A link's parent body in its multibody: its URDF parent link, or for a leg's root
-        // a fixed copy of the pelvis (unnamed, at the root link's pose).
-        let parent_body = |handle: rapier3d::prelude::RigidBodyHandle| {
-            let id = joints.rigid_body_link(handle)?;
-            let multibody = joints.get_multibody(id.multibody)?;
-            let parent = multibody.link(id.id)?.parent_id()?;
-            Some(multibody.link(parent)?.rigid_body_handle())
-        };
-        let named: Vec<(String, rapier3d::prelude::RigidBodyHandle)> = world
-            .world
-            .bodies
-            .iter()
-            .filter_map(|(handle, _)| Some((world.body.link_name(handle)?.to_string(), handle)))
-            .collect();
-        // An unnamed parent body is a fixed copy of a link (a leg's pelvis, an arm's locked
-        // torso) at that link's pose: it stands for the named body it coincides with.
-        let same_pose = |a: rapier3d::prelude::RigidBodyHandle, b| {
-            let ((pa, qa), (pb, qb)) = (world_pose(a), world_pose(b));
-            let near = |x: &[f64], y: &[f64], tolerance: f64| {
-                x.iter().zip(y).all(|(u, v)| (u - v).abs() < tolerance)
-            };
-            let flipped = qb.map(|c| -c);
-            near(&pa, &pb, 1e-6) && (near(&qa, &qb, 1e-6) || near(&qa, &flipped, 1e-6))
-        };
-        let mut links: Vec<FrameSample> = named
-            .iter()
-            .map(|(name, handle)| {
-                let parent =
-                    parent_body(*handle).and_then(|body| match world.body.link_name(body) {
-                        Some(parent) => Some((parent.to_string(), body)),
-                        None => named
-                            .iter()
-                            .find(|(other, candidate)| other != name && same_pose(body, *candidate))
-                            .map(|(other, candidate)| (other.clone(), *candidate)),
-                    });
-                match parent {
-                    Some((parent, body)) => {
-                        let (translation_m, rotation_xyzw) =
-                            relative_pose(world_pose(body), world_pose(*handle));
-                        FrameSample {
-                            name: name.clone(),
-                            parent: Some(parent),
-                            translation_m,
-                            rotation_xyzw,
-                        }
-                    }
-                    None => frame(name.clone(), *handle),
-                }
+        // Every URDF link, each in its URDF parent's frame (the root in `car`), as a URDF
+        // viewer chains them: a link folded into another's body (a palm, a sole, the wrist's
+        // sensor and tool frames, the locked torso) is placed by its offset in that body.
+        let link_pose = |name: &str| {
+            world.body.link_frame(name).map(|frame| {
+                let pose = frame.pose(&world.world.bodies);
+                let (p, q) = (pose.translation, pose.rotation);
+                (
+                    [p.x as f64, p.y as f64, p.z as f64],
+                    [q.x as f64, q.y as f64, q.z as f64, q.w as f64],
+                )
             })
-            .collect();
-        // By name: the order a viewer lists them in, the same whatever Rapier's arena does.
-        links.sort_by(|a, b| a.name.cmp(&b.name));
-        pose.frames.extend(links);
+        };
+        for (name, parent) in world.body.link_tree() {
+            let Some(at) = link_pose(name) else {
+                continue;
+            };
+            let in_parent = parent.and_then(|parent| Some((parent, link_pose(parent)?)));
+            pose.frames.push(match in_parent {
+                Some((parent, parent_at)) => {
+                    let (translation_m, rotation_xyzw) = relative_pose(parent_at, at);
+                    FrameSample {
+                        name: name.to_string(),
+                        parent: Some(parent.to_string()),
+                        translation_m,
+                        rotation_xyzw,
+                    }
+                }
+                None => FrameSample {
+                    name: name.to_string(),
+                    parent: None,
+                    translation_m: at.0,
+                    rotation_xyzw: at.1,
+                },
+            });
+        }
         pose.frames
             .push(frame("steering_wheel".into(), world.wheel.body()));
         for kind in PedalKind::ALL {

@@ -401,28 +401,20 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
     ];
     assert_eq!(first[first.len() - controls.len()..], controls);
     let links = &first[..first.len() - controls.len()];
-    assert!(
-        links.len() >= actuated.len(),
-        "a body per moving link: {links:?}"
-    );
-    for link in links {
-        assert!(
-            link_names.contains(&link.as_str()),
-            "{link} is no URDF link"
-        );
-    }
-    for hand in ["arm_left_7_link", "arm_right_7_link"] {
-        assert!(links.iter().any(|l| l == hand), "{hand} among {links:?}");
-    }
+    // Every URDF link, once, in the URDF's order (those folded into another's body too: a
+    // viewer finds every frame the URDF names in the data).
+    assert_eq!(links, link_names.as_slice(), "a frame per URDF link");
     // Each link from its URDF parent link (the root from `car`), as a URDF viewer chains
     // them; a revolute joint keeps its child's origin at the joint's origin in the parent
-    // whatever its angle, so every link's offset from its parent is the URDF's, to 1 mm.
-    // (Checked at mid-run, with the limbs away from their seated posture.)
+    // whatever its angle, so every link's offset from its parent is the URDF's, to 1 mm, and
+    // a fixed joint's whole pose is (checked at mid-run, with the limbs away from their
+    // seated posture).
     for t in tf[tf.len() / 2].json["transforms"].as_array().unwrap() {
         let child = t["child_frame_id"].as_str().unwrap();
         let parent = t["parent_frame_id"].as_str().unwrap();
         match urdf.joints.iter().find(|j| j.child.link == child) {
-            Some(joint) if joint.parent.link == parent => {
+            Some(joint) => {
+                assert_eq!(parent, joint.parent.link, "{child}'s parent");
                 let offset = &t["translation"];
                 for (axis, expected) in ["x", "y", "z"].iter().zip(joint.origin.xyz.0) {
                     let got = offset[axis].as_f64().unwrap();
@@ -432,26 +424,23 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
                         joint.origin.xyz.0
                     );
                 }
-            }
-            // A link whose parent Rapier merged (a palm under the fixed wrist chain) hangs
-            // from the nearest ancestor with a body.
-            Some(joint) => {
-                let mut ancestor = joint.parent.link.as_str();
-                loop {
-                    let up = urdf
-                        .joints
-                        .iter()
-                        .find(|j| j.child.link == ancestor)
-                        .unwrap_or_else(|| panic!("{child}'s parent {parent} is no ancestor"));
-                    assert!(
-                        matches!(up.joint_type, urdf_rs::JointType::Fixed),
-                        "{child} skips the moving joint {}",
-                        up.name
+                if matches!(joint.joint_type, urdf_rs::JointType::Fixed) {
+                    let [roll, pitch, yaw] = joint.origin.rpy.0;
+                    let q = rapier3d::na::UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+                    let r = &t["rotation"];
+                    let got = rapier3d::na::UnitQuaternion::from_quaternion(
+                        rapier3d::na::Quaternion::new(
+                            r["w"].as_f64().unwrap(),
+                            r["x"].as_f64().unwrap(),
+                            r["y"].as_f64().unwrap(),
+                            r["z"].as_f64().unwrap(),
+                        ),
                     );
-                    ancestor = up.parent.link.as_str();
-                    if ancestor == parent {
-                        break;
-                    }
+                    assert!(
+                        got.angle_to(&q) < 1e-3,
+                        "{child}: {r} against the URDF's rpy {:?}",
+                        joint.origin.rpy.0
+                    );
                 }
             }
             None => assert_eq!(parent, "car", "{child} is a root or a control"),

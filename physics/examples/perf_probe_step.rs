@@ -38,7 +38,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for _ in 0..200 {
         world.step()?;
     }
-    measured_steps(&mut world, 100)?;
+    // `PROBE_STEPS=20000` makes a run long enough for `perf record`; the gate counts 100.
+    let steps = match std::env::var("PROBE_STEPS") {
+        Ok(text) => text
+            .parse()
+            .map_err(|_| format!("PROBE_STEPS={text:?}: expected a whole number of steps"))?,
+        Err(_) => 100,
+    };
+    measured_steps(&mut world, steps)?;
     println!("ok");
     Ok(())
 }

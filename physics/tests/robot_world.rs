@@ -39,8 +39,8 @@ fn assert_links_where_kinematics_puts_them(
 ) {
     let expected = kinematics.poses(q);
     for &link in links {
-        let handle = body.link(link).unwrap_or_else(|| panic!("{link}"));
-        let t = world.bodies[handle].translation();
+        let frame = body.link_frame(link).unwrap_or_else(|| panic!("{link}"));
+        let t = frame.pose(&world.bodies).translation;
         let e = expected[kinematics.link(link).expect("link")]
             .translation
             .vector;
@@ -67,6 +67,10 @@ fn a_configuration_puts_the_bodies_where_forward_kinematics_does() {
         &[
             "hand_right_palm_link",
             "hand_left_palm_link",
+            // Links folded into their parents' bodies, found at their own frames.
+            "hand_right_grasping_frame",
+            "wrist_left_ft_link",
+            "right_sole_link",
             "arm_left_4_link",
             "leg_right_6_link",
         ],
@@ -171,5 +175,128 @@ fn locking_a_joint_the_robot_lacks_is_an_error_naming_it() {
     assert_eq!(
         error.to_string(),
         "cannot lock `torso_9_joint`: the robot has no such joint"
+    );
+}
+
+/// Both worlds the same: the seated posture, with each elbow sent 0.4 rad past its upper stop
+/// and each shoulder's first joint 0.4 rad past its lower one.
+fn world_with_joints_pushed_past_their_stops() -> (PhysicsWorld, RobotBody, HashMap<String, f64>) {
+    let (robot, _) = load();
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 0.002;
+    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY).expect("robot");
+    let q = pose();
+    body.set_configuration(&mut world, &q);
+    let mut targets = q.clone();
+    for side in ["left", "right"] {
+        let elbow = body.joint(&format!("arm_{side}_4_joint")).expect("elbow");
+        targets.insert(elbow.name.clone(), elbow.limits.1 + 0.4);
+        let shoulder = body
+            .joint(&format!("arm_{side}_1_joint"))
+            .expect("shoulder");
+        targets.insert(shoulder.name.clone(), shoulder.limits.0 - 0.4);
+    }
+    body.set_targets(&mut world, &targets, 20000.0, 300.0);
+    (world, body, targets)
+}
+
+fn limit_on(world: &PhysicsWorld, body: &RobotBody, joint: &str) -> bool {
+    let handle = body.joint(joint).expect("joint").handle;
+    let (multibody, link) = world.multibody_joints.get(handle).expect("multibody");
+    let link = multibody.link(link).expect("link");
+    link.joint.data.limit_axes.contains(JointAxesMask::ANG_X)
+}
+
+#[test]
+fn watching_the_limits_keeps_every_stop_and_changes_no_bit_of_the_motion() {
+    let (mut watched, body, _) = world_with_joints_pushed_past_their_stops();
+    let (mut always, _, _) = world_with_joints_pushed_past_their_stops();
+    let mut far_limit_left_out = false;
+    for _ in 0..500 {
+        body.watch_limits(&mut watched, 0.002);
+        // The wrist's last joint stays mid-range: its limit is out of the solver.
+        far_limit_left_out |= !limit_on(&watched, &body, "arm_left_7_joint");
+        watched.step();
+        always.step();
+    }
+    assert!(
+        far_limit_left_out,
+        "a mid-range joint's limit stayed in the solver"
+    );
+    for side in ["left", "right"] {
+        let elbow = body.joint(&format!("arm_{side}_4_joint")).expect("elbow");
+        let angle = body.angle(&watched, &elbow.name).expect("angle");
+        assert!(
+            (angle - elbow.limits.1).abs() < 0.02,
+            "{} at {angle:.4} rad, its stop at {:.4}",
+            elbow.name,
+            elbow.limits.1
+        );
+        assert!(limit_on(&watched, &body, &elbow.name));
+        let shoulder = body
+            .joint(&format!("arm_{side}_1_joint"))
+            .expect("shoulder");
+        let angle = body.angle(&watched, &shoulder.name).expect("angle");
+        assert!(
+            (angle - shoulder.limits.0).abs() < 0.02,
+            "{} at {angle:.4} rad, its stop at {:.4}",
+            shoulder.name,
+            shoulder.limits.0
+        );
+    }
+    for ((_, a), (_, b)) in watched.bodies.iter().zip(always.bodies.iter()) {
+        assert_eq!(a.translation(), b.translation());
+        assert_eq!(a.rotation(), b.rotation());
+        assert_eq!(a.linvel(), b.linvel());
+        assert_eq!(a.angvel(), b.angvel());
+    }
+}
+
+#[test]
+fn folding_fixed_links_into_their_parents_keeps_the_robots_mass_and_centre_of_mass() {
+    let (robot, kinematics) = load();
+    let mut world = PhysicsWorld::new();
+    let body = RobotBody::insert(&mut world, &robot, Pose::IDENTITY).expect("robot");
+    let q = pose();
+    body.set_configuration(&mut world, &q);
+    // One step, without gravity and with the motors holding the configuration, for Rapier to
+    // compute the bodies' mass properties.
+    body.set_targets(&mut world, &q, 20000.0, 300.0);
+    world.gravity = Vector::ZERO;
+    world.step();
+    // The palm is part of the last wrist link's body now.
+    assert_eq!(
+        body.link("hand_right_palm_link"),
+        body.link("arm_right_7_link")
+    );
+    let poses = kinematics.poses(&q);
+    let (mut mass, mut moment) = (0.0, rapier3d::na::Vector3::zeros());
+    for link in &robot.links {
+        let m = link.inertial.mass.value;
+        let [x, y, z] = link.inertial.origin.xyz.0;
+        let at =
+            poses[kinematics.link(&link.name).expect("link")] * rapier3d::na::Point3::new(x, y, z);
+        mass += m;
+        moment += at.coords * m;
+    }
+    let (mut rapier_mass, mut rapier_moment) = (0.0, rapier3d::na::Vector3::zeros());
+    for (handle, rigid) in world.bodies.iter() {
+        if body.link_name(handle).is_none() {
+            continue; // a limb's anchor: a fixed copy of the link it hangs from
+        }
+        let m = rigid.mass() as f64;
+        let c = rigid.center_of_mass();
+        rapier_mass += m;
+        rapier_moment += rapier3d::na::Vector3::new(c.x as f64, c.y as f64, c.z as f64) * m;
+    }
+    assert!(
+        (rapier_mass - mass).abs() < 1e-4,
+        "{rapier_mass} kg against the URDF's {mass} kg"
+    );
+    let (ours, urdf) = (rapier_moment / rapier_mass, moment / mass);
+    assert!(
+        (ours - urdf).norm() < 1e-5,
+        "centre of mass {ours:?} against the URDF's {urdf:?}"
     );
 }

@@ -225,16 +225,17 @@ fn a_ball_joint_reads_the_weight_it_holds_at_any_solver_iteration_count() {
 
 /// The figures `chauffeur sim scenarios/cockpit/compact_car.toml` prints, as the README and the
 /// docs quote them (measured before the world was split from the run; the split kept them bit
-/// for bit): calm, and on the class-C road with seed 3.
+/// for bit; folding each palm into its wrist link's body moved the squeeze by 0.1 N: the same
+/// rigid group as one body instead of two, in f32): calm, and on the class-C road with seed 3.
 #[test]
 fn the_default_run_gives_the_figures_the_docs_quote() {
     let cockpit = compact_car();
     let (robot, kinematics) = reemc();
     for (disturbance, figures) in [
-        (None, ["1.5644", "2.6781", "19.435"]),
+        (None, ["1.5644", "2.6780", "19.326"]),
         (
             Some(disturbance("road_class_c", 3)),
-            ["1.5655", "2.6859", "19.420"],
+            ["1.5655", "2.6859", "19.340"],
         ),
     ] {
         let config = WheelTurnConfig {

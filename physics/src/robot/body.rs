@@ -2,6 +2,7 @@
 //! motors whose force is capped at the joint's effort limit, and the map from URDF joint
 //! and link names to Rapier's handles.
 
+use super::merge::merge_fixed_links;
 use super::Kinematics;
 use super::RobotError;
 use rapier3d::na::{Isometry3, Unit, UnitQuaternion, Vector3};
@@ -24,12 +25,35 @@ pub struct ActuatedJoint {
     pub limits: (f64, f64),
 }
 
+/// Where a link of the URDF is in the world: the body it moves with, and its pose in that
+/// body's frame (the identity for a link that is a body of its own; a link fixed to its parent
+/// is part of the parent's body, see `merge.rs`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinkFrame {
+    /// The body the link moves with.
+    pub body: RigidBodyHandle,
+    /// The link's frame in the body's frame.
+    pub in_body: Pose,
+}
+
+impl LinkFrame {
+    /// The link's pose in the world now.
+    pub fn pose(&self, bodies: &RigidBodySet) -> Pose {
+        *bodies[self.body].position() * self.in_body
+    }
+}
+
 /// Handles of the robot in a world.
 #[derive(Clone, Debug)]
 pub struct RobotBody {
     joints: Vec<ActuatedJoint>,
     joint_index: HashMap<String, usize>,
+    /// The links that are bodies of their own.
     links: HashMap<String, RigidBodyHandle>,
+    /// The links folded into the body of the link they are fixed to.
+    merged: Vec<(String, LinkFrame)>,
+    /// Every link in the URDF's order, each with its URDF parent (`None` for the root).
+    tree: Vec<(String, Option<String>)>,
 }
 
 /// Collision group of the robot's colliders (they do not touch the wheel's rim: hands hold it
@@ -60,8 +84,9 @@ impl RobotBody {
     /// Like [`RobotBody::insert`], with the named joints locked rigid at the given angles
     /// (rad) instead of driven: a seated driver with its torso held upright, say.
     ///
-    /// Everything rigidly attached to the fixed pelvis becomes one fixed body, and every limb
-    /// hanging from it its own multibody: with the torso locked, each arm is a 7-DoF multibody
+    /// Every link fixed to its parent is folded into the parent's body (a palm into the last
+    /// wrist link; see [`RobotBody::link_frame`]). Everything rigidly attached to the fixed
+    /// pelvis becomes one fixed body, and every limb hanging from it its own multibody: with the torso locked, each arm is a 7-DoF multibody
     /// instead of both sharing a 16-DoF one with the torso. Rapier assembles a multibody's mass
     /// matrix from every link's full Jacobian (links × DoF² work, 65 % of a step measured under
     /// callgrind), so the split arms cost a fraction of the whole upper body; with the torso
@@ -91,6 +116,7 @@ impl RobotBody {
         }
         let kinematics = Kinematics::from_robot(&rigid)?;
         let root = kinematics.root().to_string();
+        let merged_links = merge_fixed_links(&mut rigid);
         // The links rigidly attached to the root, and the limbs hanging from them.
         let mut fixed: Vec<String> = vec![root.clone()];
         let mut i = 0;
@@ -204,10 +230,37 @@ impl RobotBody {
             .enumerate()
             .map(|(i, j)| (j.name.clone(), i))
             .collect();
+        let merged = merged_links
+            .into_iter()
+            .filter_map(|m| {
+                let body = *links.get(&m.into)?;
+                let t = m.in_parent.translation.vector;
+                let q = m.in_parent.rotation;
+                let in_body = Pose::from_parts(
+                    Vector::new(t.x as Real, t.y as Real, t.z as Real),
+                    Rotation::from_xyzw(q.i as Real, q.j as Real, q.k as Real, q.w as Real),
+                );
+                Some((m.name, LinkFrame { body, in_body }))
+            })
+            .collect();
+        let tree = robot
+            .links
+            .iter()
+            .map(|link| {
+                let parent = robot
+                    .joints
+                    .iter()
+                    .find(|j| j.child.link == link.name)
+                    .map(|j| j.parent.link.clone());
+                (link.name.clone(), parent)
+            })
+            .collect();
         let body = RobotBody {
             joints,
             joint_index,
             links,
+            merged,
+            tree,
         };
         body.configure_motors(world, DEFAULT_STIFFNESS, DEFAULT_DAMPING);
         Ok(body)
@@ -218,12 +271,45 @@ impl RobotBody {
         &self.joints
     }
 
-    /// The body of a link (links Rapier merged into their parent are absent).
+    /// The body a link moves with: its own, or for a link fixed to its parent the body it was
+    /// folded into. `None` for a link the robot does not have.
     pub fn link(&self, name: &str) -> Option<RigidBodyHandle> {
-        self.links.get(name).copied()
+        self.link_frame(name).map(|frame| frame.body)
     }
 
-    /// The link a body belongs to, if it is one of the robot's.
+    /// Where a link is: its body and its pose in that body. `None` for a link the robot does
+    /// not have.
+    pub fn link_frame(&self, name: &str) -> Option<LinkFrame> {
+        if let Some(&body) = self.links.get(name) {
+            return Some(LinkFrame {
+                body,
+                in_body: Pose::IDENTITY,
+            });
+        }
+        self.merged
+            .iter()
+            .find(|(merged, _)| merged == name)
+            .map(|(_, frame)| *frame)
+    }
+
+    /// The links folded into another's body, each with where it is in that body (in the
+    /// order they were folded, the same for the same URDF).
+    pub fn merged_links(&self) -> impl Iterator<Item = (&str, LinkFrame)> {
+        self.merged
+            .iter()
+            .map(|(name, frame)| (name.as_str(), *frame))
+    }
+
+    /// Every link of the URDF in its order, each with its URDF parent link (`None` for the
+    /// root), whether it is a body of its own or folded into one: a viewer's tree.
+    pub fn link_tree(&self) -> impl Iterator<Item = (&str, Option<&str>)> {
+        self.tree
+            .iter()
+            .map(|(name, parent)| (name.as_str(), parent.as_deref()))
+    }
+
+    /// The link a body belongs to (the link that is the body, not one folded into it), if it
+    /// is one of the robot's.
     pub fn link_name(&self, body: RigidBodyHandle) -> Option<&str> {
         self.links
             .iter()
@@ -280,6 +366,34 @@ impl RobotBody {
                         damping as Real,
                     );
                 }
+            }
+        }
+    }
+
+    /// Puts each joint's limit in Rapier's solver only while the joint is near one of its
+    /// stops: within [`LIMIT_WATCH_RAD`], or within [`LIMIT_WATCH_STEPS`] steps of `dt` at its
+    /// current rate. Call before every step.
+    ///
+    /// Why: Rapier builds a limit constraint for every limited joint at every step, with an
+    /// LU solve against the multibody's mass matrix, yet the constraint only pushes once the
+    /// joint is past its stop (its impulse bounds are zero until then). Far from both stops
+    /// it carries exactly nothing, so leaving it out changes no impulse, only the work: 26 of
+    /// the 52 constraints the robot's joints made at every step (the motors are the rest).
+    pub fn watch_limits(&self, world: &mut PhysicsWorld, dt: f64) {
+        for joint in &self.joints {
+            let Some((multibody, link_id)) = world.multibody_joints.get_mut(joint.handle) else {
+                continue;
+            };
+            let Some(link) = multibody.link(link_id) else {
+                continue;
+            };
+            let q = link.joint.coords()[3] as f64;
+            let rate = multibody.joint_velocity(link)[0] as f64;
+            let reach = LIMIT_WATCH_RAD + LIMIT_WATCH_STEPS * rate.abs() * dt;
+            // A NaN angle or rate keeps the limit on (the world's stability check reports it).
+            let far = q - joint.limits.0 > reach && joint.limits.1 - q > reach;
+            if let Some(link) = multibody.link_mut(link_id) {
+                link.joint.data.limit_axes.set(JointAxesMask::ANG_X, !far);
             }
         }
     }
@@ -365,6 +479,14 @@ fn lock_joint(joint: &mut urdf_rs::Joint, angle: f64) {
     joint.origin.rpy = urdf_rs::Vec3([roll, pitch, yaw]);
     joint.joint_type = urdf_rs::JointType::Fixed;
 }
+
+/// How near a stop a joint's limit is kept in the solver whatever its rate, rad (see
+/// [`RobotBody::watch_limits`]): the most a joint moves in a 2 ms step at 25 rad/s, nearly
+/// five times the fastest REEM-C joint's velocity limit (5.4 rad/s, the URDF's).
+pub const LIMIT_WATCH_RAD: f64 = 0.05;
+/// How many steps at its current rate a joint's limit is kept in the solver ahead of a stop
+/// (see [`RobotBody::watch_limits`]): a step's substeps and a rate that grows within it.
+pub const LIMIT_WATCH_STEPS: f64 = 4.0;
 
 /// Default position gain of the joint motors, 1/s² (acceleration-based: about 22 Hz).
 pub const DEFAULT_STIFFNESS: f64 = 20_000.0;

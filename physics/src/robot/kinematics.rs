@@ -50,7 +50,7 @@ pub struct Kinematics {
     root: usize,
 }
 
-fn isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
+pub(super) fn isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     let [x, y, z] = pose.xyz.0;
     let [roll, pitch, yaw] = pose.rpy.0;
     // URDF: child = parent · Translate(xyz) · Rz(yaw) · Ry(pitch) · Rx(roll).

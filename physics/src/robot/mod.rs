@@ -8,13 +8,14 @@ mod body;
 mod error;
 mod ik;
 mod kinematics;
+mod merge;
 mod urdf_check;
 
 use crate::diagnostic::Code;
 
 pub use body::{
-    ActuatedJoint, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP, TORSO_JOINTS,
-    WHEEL_GROUP,
+    ActuatedJoint, LinkFrame, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS, ROBOT_GROUP,
+    TORSO_JOINTS, WHEEL_GROUP,
 };
 pub use error::{FrameKind, RobotError};
 pub use ik::{solve, track, Chain, ChainError, IkConfig, IkSolution, Unreachable};

@@ -16,7 +16,8 @@ use super::{
 };
 use crate::cockpit::CockpitConfig;
 use crate::robot::{
-    solve, track, Chain, IkConfig, Kinematics, RobotBody, DEFAULT_DAMPING, DEFAULT_STIFFNESS,
+    solve, track, Chain, IkConfig, Kinematics, LinkFrame, RobotBody, DEFAULT_DAMPING,
+    DEFAULT_STIFFNESS,
 };
 use rapier3d::na::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as NaVector};
 use rapier3d::prelude::*;
@@ -119,7 +120,8 @@ pub(super) struct Hand {
     chain: Chain,
     /// The joint targets sent last, chain order, rad.
     q: Vec<f64>,
-    palm: RigidBodyHandle,
+    /// The palm: the body it is part of (the last wrist link's) and where it is on it.
+    palm: LinkFrame,
     /// The bodies of the arm, woken when its targets move (an idle free arm falls asleep).
     links: Vec<RigidBodyHandle>,
     target: Option<HandTarget>,
@@ -184,12 +186,14 @@ impl Hand {
         }
         let palm_link = format!("hand_{side}_palm_link");
         let palm = body
-            .link(&palm_link)
+            .link_frame(&palm_link)
             .ok_or_else(|| WorldError::new(Detail::NoBodyLink { link: palm_link }))?;
-        let links = (1..=7)
+        let mut links: Vec<RigidBodyHandle> = (1..=7)
             .filter_map(|i| body.link(&format!("arm_{side}_{i}_link")))
-            .chain([palm])
             .collect();
+        if !links.contains(&palm.body) {
+            links.push(palm.body);
+        }
         Ok(Hand {
             side,
             chain,
@@ -204,7 +208,7 @@ impl Hand {
         })
     }
 
-    pub(super) fn palm(&self) -> RigidBodyHandle {
+    pub(super) fn palm(&self) -> LinkFrame {
         self.palm
     }
 
@@ -243,8 +247,8 @@ impl SeatedWorld {
     /// The hand's grasping point now, car frame, m (the palm's pose applied to the grasp
     /// offset, in Rapier's `f32`).
     pub(super) fn grasping_point(&self, side: Side) -> NaVector<f64> {
-        let palm = &self.world.bodies[self.hand(side).palm];
-        to_na(palm.position().transform_point(grasp_local()))
+        let palm = self.hand(side).palm.pose(&self.world.bodies);
+        to_na(palm.transform_point(grasp_local()))
     }
 
     /// Grasps the rim with the hand on `side` at `rim_angle_rad` (from the top as the driver
@@ -296,15 +300,16 @@ impl SeatedWorld {
     ) -> ImpulseJointHandle {
         let point_f32 = Vector::new(point.x as Real, point.y as Real, point.z as Real);
         let palm = self.hand(side).palm;
+        // The anchor is in the frame of the body the palm is part of.
         // On the palm, the point at the held point now, so that the joint starts closed: made
         // at the grasping frame across a gap, Rapier's joint solver (at its default 1 MHz
         // stiffness) pulls the gap shut within one substep (measured: 8.7 kN through the grasp
         // for a 9 mm gap). A gap within GRASP_SNAP_M, what placing a hand by IK leaves, is
         // taken up at the grasping frame itself, which keeps the grip centred on the palm.
         let palm_local = if gap_m <= GRASP_SNAP_M {
-            grasp_local()
+            palm.in_body.transform_point(grasp_local())
         } else {
-            self.world.bodies[palm]
+            self.world.bodies[palm.body]
                 .position()
                 .inverse_transform_point(point_f32)
         };
@@ -312,7 +317,7 @@ impl SeatedWorld {
             .local_anchor1(body_local)
             .local_anchor2(palm_local)
             .contacts_enabled(false);
-        self.world.insert_impulse_joint(body, palm, joint)
+        self.world.insert_impulse_joint(body, palm.body, joint)
     }
 
     /// Lets go of what the hand on `side` holds, the rim or a handle (nothing if it holds

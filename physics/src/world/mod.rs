@@ -332,6 +332,7 @@ impl SeatedWorld {
         if let Some(disturbance) = &self.disturbance {
             car_frame_loads(&mut self.world, disturbance, t, self.origin_in_body);
         }
+        self.body.watch_limits(&mut self.world, self.dt);
         self.world.step();
         self.wheel.update(&self.world);
         let slips = self.read_grasps(t);

@@ -14,8 +14,7 @@ use std::hash::{Hash, Hasher};
 impl SeatedWorld {
     /// The pose of the hand's grasping frame now, car frame (position in m).
     pub fn hand_pose(&self, side: Side) -> Isometry3<f64> {
-        let palm = &self.world.bodies[self.hand(side).palm()];
-        let r = palm.rotation();
+        let r = self.hand(side).palm().pose(&self.world.bodies).rotation;
         let rotation = UnitQuaternion::from_quaternion(Quaternion::new(
             r.w as f64, r.x as f64, r.y as f64, r.z as f64,
         ));
