@@ -409,6 +409,9 @@ pub struct Executor<'b> {
     stepped_at: Vec<Option<u64>>,
     period: u64,
     n_done: usize,
+    /// Every unit below this one is done: the per-period scans start here, so a long stream's
+    /// finished past costs nothing (the scans were 72 % of a 15,000-command fuzz run).
+    done_below: usize,
     /// Every bound grab: where a hand may regrab the rim, a foot regain its pad.
     grips: Vec<(Limb, Control, Grip)>,
     report: ExecReport,
@@ -459,6 +462,7 @@ impl<'b> Executor<'b> {
             stepped_at: Vec::new(),
             period: 0,
             n_done: 0,
+            done_below: 0,
             grips,
             report: ExecReport {
                 executed: Vec::new(),
@@ -480,10 +484,14 @@ impl<'b> Executor<'b> {
     fn extend_to_plan(&mut self) {
         let units = self.plan.units();
         for later in self.states.len()..units.len() {
-            let waits = (0..later)
-                .filter(|&earlier| match self.config.timing {
-                    Timing::Ticks => units[earlier].tick < units[later].tick,
-                    Timing::Async => self.plan.must_follow(later, earlier),
+            // A unit waits only for what is not done yet: a done one never holds it back.
+            let waits = (self.done_below..later)
+                .filter(|&earlier| {
+                    !matches!(self.states.get(earlier), Some(State::Done))
+                        && match self.config.timing {
+                            Timing::Ticks => units[earlier].tick < units[later].tick,
+                            Timing::Async => self.plan.must_follow(later, earlier),
+                        }
                 })
                 .collect();
             self.waits_for.push(waits);
@@ -567,12 +575,18 @@ impl<'b> Executor<'b> {
         loop {
             self.work.rounds += 1;
             let mut finished_any = false;
-            for u in 0..n {
-                if matches!(self.states[u], State::Pending)
-                    && self.waits_for[u]
-                        .iter()
-                        .all(|&w| matches!(self.states[w], State::Done))
-                {
+            while self.done_below < n && matches!(self.states[self.done_below], State::Done) {
+                self.done_below += 1;
+            }
+            let from = self.done_below;
+            for u in from..n {
+                if !matches!(self.states[u], State::Pending) {
+                    continue;
+                }
+                // What it waits for, less what has finished since (never to wait again).
+                let states = &self.states;
+                self.waits_for[u].retain(|&w| !matches!(states[w], State::Done));
+                if self.waits_for[u].is_empty() {
                     let bound: Vec<_> = self.plan.units()[u]
                         .terminals
                         .iter()
@@ -600,7 +614,7 @@ impl<'b> Executor<'b> {
                     }
                 }
             }
-            for u in 0..n {
+            for u in from..n {
                 if self.stepped_at[u] == Some(self.period) {
                     continue;
                 }
@@ -634,8 +648,9 @@ impl<'b> Executor<'b> {
                         self.states[u] = State::Done;
                         self.n_done += 1;
                         finished_any = true;
-                        if compares(&self.plan, &self.states, u, &self.config) {
-                            let checks = check(&self.plan, &self.states, u, plant, &self.config);
+                        if compares(&self.plan, &self.states, from, u, &self.config) {
+                            let checks =
+                                check(&self.plan, &self.states, from, u, plant, &self.config);
                             let mismatch =
                                 checks.iter().find(|c| !c.agrees).map(|c| c.values.clone());
                             if let Some(executed) = self.report.executed.last_mut() {
@@ -734,14 +749,14 @@ fn running_unit_of(plan: &Plan, states: &[State], limb: Limb) -> Option<usize> {
     })
 }
 
-/// Whether a comparison is due now that unit `u` has finished.
-fn compares(plan: &Plan, states: &[State], u: usize, config: &ExecConfig) -> bool {
+/// Whether a comparison is due now that unit `u` has finished (every unit below `from` is
+/// done).
+fn compares(plan: &Plan, states: &[State], from: usize, u: usize, config: &ExecConfig) -> bool {
     let tick = plan.units()[u].tick;
     match config.timing {
-        Timing::Ticks => plan
-            .units()
+        Timing::Ticks => plan.units()[from..]
             .iter()
-            .zip(states)
+            .zip(&states[from..])
             .all(|(unit, state)| unit.tick != tick || matches!(state, State::Done)),
         Timing::Async => true,
     }
@@ -754,15 +769,16 @@ fn outside(difference: f64, tolerance: f64) -> bool {
 }
 
 /// The comparison due once unit `u` has finished (every quantity it looks at; none if no
-/// comparison is due).
+/// comparison is due; every unit below `from` is done).
 fn check(
     plan: &Plan,
     states: &[State],
+    from: usize,
     u: usize,
     plant: &dyn Plant,
     config: &ExecConfig,
 ) -> Vec<Checked> {
-    if !compares(plan, states, u, config) {
+    if !compares(plan, states, from, u, config) {
         return Vec::new();
     }
     let unit = &plan.units()[u];
@@ -770,11 +786,15 @@ fn check(
     match config.timing {
         Timing::Ticks => compare(plant, model, &Limb::ALL, &Control::ALL, config),
         Timing::Async => {
-            let control_settled = plan.units().iter().zip(states).all(|(other, state)| {
-                other.tick != unit.tick
-                    || other.control != unit.control
-                    || matches!(state, State::Done)
-            });
+            let control_settled =
+                plan.units()[from..]
+                    .iter()
+                    .zip(&states[from..])
+                    .all(|(other, state)| {
+                        other.tick != unit.tick
+                            || other.control != unit.control
+                            || matches!(state, State::Done)
+                    });
             let controls: &[Control] = if control_settled && !unit.limbs.is_empty() {
                 std::slice::from_ref(&unit.control)
             } else {
