@@ -294,8 +294,15 @@ impl PhysicsPlant {
         let reading = self.controls();
         let g = &self.geometry;
         let (a, b) = (g.gate_angle_rad, g.shift_angle_rad);
-        let pawl_rad = self.world.handbrake_ratchet_rad();
+        // The tooth the pawl holds the lever at; none with the button in (just pressed, the
+        // ratchet lets go at the next step).
+        let pawl_rad = if self.world.handbrake_button() {
+            0.0
+        } else {
+            self.world.handbrake_ratchet_rad()
+        };
         let bias = &mut self.limbs[limb.index()].reference_bias;
+        let before = *bias;
         let gain = match reference {
             ControlReference::Handbrake { .. } => HANDBRAKE_INTEGRAL,
             _ => REFERENCE_INTEGRAL,
@@ -324,15 +331,17 @@ impl PhysicsPlant {
             }
             ControlReference::Handbrake { angle_rad, .. } => {
                 let error = angle_rad - reading.handbrake.angle_rad;
-                let (da, _) = integrate((error, 0.0), (0.6, 0.0));
                 // Never past the lever's stops: pushed against one, the bias would wind up
                 // until the grip slips (measured: at the top of the travel). Nor below the
                 // tooth the pawl holds: a lever pulled up that catches a tooth ahead of its
                 // reference cannot come back to it, and the hand pushing it into the pawl
-                // took 240 N and slipped (measured); the bias is kept from winding there.
+                // took 240 N and slipped (measured). There the bias does not integrate the
+                // error (the lever ahead of its reference is not the hand's sag).
                 let floor = pawl_rad.clamp(0.0, g.handbrake_travel_rad);
-                if angle_rad + da < floor {
-                    bias.0 = floor - angle_rad;
+                let (mut da, _) = integrate((error, 0.0), (0.6, 0.0));
+                if angle_rad + da < floor && error < 0.0 {
+                    *bias = before;
+                    da = before.0;
                 }
                 g.handbrake_grip((angle_rad + da).clamp(floor, g.handbrake_travel_rad))
             }
@@ -833,10 +842,9 @@ impl crate::trace::TracedPlant for PhysicsPlant {
     }
 
     /// Every actuated joint (its angle and speed from the multibody; no effort: Rapier keeps
-    /// no multibody motor impulse), every link body by its URDF name, in its parent link's
-    /// frame (the root in the world's, which is the car's; links Rapier merged into their
-    /// parent are absent: a viewer places them by their fixed joints), and each mechanism's
-    /// moving body in the car's frame.
+    /// no multibody motor impulse), every URDF link by its name in its URDF parent link's
+    /// frame (the root in the world's, which is the car's; a link folded into another's body
+    /// at its offset there), and each mechanism's moving body in the car's frame.
     fn pose(&self, pose: &mut crate::trace::PlantPose) {
         use crate::trace::{relative_pose, FrameSample, JointSample};
         let world = &self.world;

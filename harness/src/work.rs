@@ -129,6 +129,7 @@ impl<P: Plant + ?Sized> Plant for CountingPlant<'_, P> {
     }
 
     fn push_force_limit_n(&self) -> f64 {
+        self.read();
         self.inner.push_force_limit_n()
     }
 

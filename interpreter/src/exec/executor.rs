@@ -501,7 +501,7 @@ impl<'b> Executor<'b> {
     }
 
     /// Schedules one more task after the plan's others (a planner command that arrived); its
-    /// units wait for what they must follow, finished or not.
+    /// units wait for what they must follow and has not finished yet.
     pub fn push(&mut self, task: &PlannedTask) {
         self.plan.push(self.bindings, task);
         self.extend_to_plan();

@@ -117,19 +117,9 @@ impl RobotBody {
         let kinematics = Kinematics::from_robot(&rigid)?;
         let root = kinematics.root().to_string();
         let merged_links = merge_fixed_links(&mut rigid);
-        // The links rigidly attached to the root, and the limbs hanging from them.
-        let mut fixed: Vec<String> = vec![root.clone()];
-        let mut i = 0;
-        while i < fixed.len() {
-            for joint in &rigid.joints {
-                if joint.parent.link == fixed[i]
-                    && matches!(joint.joint_type, urdf_rs::JointType::Fixed)
-                {
-                    fixed.push(joint.child.link.clone());
-                }
-            }
-            i += 1;
-        }
+        // With every fixed joint folded away, the part rigidly attached to the root is the
+        // root alone, and each joint from it starts a limb.
+        let fixed = [root.clone()];
         let limbs: Vec<(String, String)> = rigid
             .joints
             .iter()
