@@ -92,8 +92,9 @@ pub struct RunOutcome {
     pub n_lines: usize,
 }
 
-/// A value rounded to 1e-6 of its unit (a microsecond for a time).
-fn micro(value: f64) -> f64 {
+/// A value rounded to 1e-6 of its unit (a microsecond for a time), never `-0`: what every
+/// figure the runs and traces write is rounded to.
+pub(crate) fn micro(value: f64) -> f64 {
     let rounded = (value * 1e6).round() / 1e6;
     // An empty sum or a rounded tiny negative is -0.0, which would print as such.
     if rounded == 0.0 {

@@ -141,16 +141,15 @@ fn a_locked_torso_is_rigid_at_its_angles_and_the_arms_hang_from_it() {
             "leg_left_6_link",
         ],
     );
-    // The torso stays put under the arms' weight; the arms' motors hold as before.
+    // The locked torso is folded into the pelvis's fixed body (it cannot move under the
+    // arms' weight); the arms' motors hold as before.
     let torso = body.link("torso_2_link").expect("torso");
-    let before = *world.bodies[torso].position();
+    assert_eq!(Some(torso), body.link("base_link"));
+    assert!(world.bodies[torso].is_fixed());
     body.set_targets(&mut world, &q, 20000.0, 300.0);
     for _ in 0..1000 {
         world.step();
     }
-    let after = *world.bodies[torso].position();
-    assert!((after.translation - before.translation).length() < 1e-6);
-    assert!((after.rotation - before.rotation).length() < 1e-5);
     for joint in body.joints() {
         let error = (body.angle(&world, &joint.name).expect("joint")
             - q.get(&joint.name).copied().unwrap_or(0.0))

@@ -23,6 +23,7 @@
 //!
 //! Not here: what is run (`run.rs`), and nothing of wall-clock time: a trace has none.
 
+use crate::run::micro;
 use chauffeur_interpreter::action::{Control, Gear, Limb, StalkPosition};
 use chauffeur_interpreter::exec::Mismatch;
 use chauffeur_interpreter::plant::{KinematicPlant, Plant};
@@ -158,16 +159,6 @@ fn stalk_name(position: StalkPosition) -> &'static str {
         StalkPosition::Left => "left",
         StalkPosition::Off => "off",
         StalkPosition::Right => "right",
-    }
-}
-
-/// A value rounded to 1e-6 of its unit (no `-0`).
-fn micro(value: f64) -> f64 {
-    let rounded = (value * 1e6).round() / 1e6;
-    if rounded == 0.0 {
-        0.0
-    } else {
-        rounded
     }
 }
 

@@ -4,9 +4,9 @@
 //!
 //! A plant gives what it has ([`crate::trace::TracedPlant::pose`]): the kinematic plant has no
 //! robot, so it gives the limbs' end points and the wheel ([`limb_and_wheel_frames`]); the
-//! physics plant gives every link body and mechanism body of its world.
+//! physics plant gives every URDF link (in its URDF parent's frame) and each mechanism's body.
 //!
-//! Not here: how a pose is written (`mcap.rs`).
+//! Not here: how a pose is written (`mcap_file.rs`).
 
 use chauffeur_interpreter::action::Limb;
 use chauffeur_interpreter::plant::Plant;

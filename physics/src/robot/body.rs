@@ -1,6 +1,8 @@
-//! The robot in a Rapier world: the URDF loaded as one multibody with a fixed pelvis, joint
-//! motors whose force is capped at the joint's effort limit, and the map from URDF joint
-//! and link names to Rapier's handles.
+//! The robot in a Rapier world: the URDF, its fixed links folded into their parents
+//! (`merge.rs`), loaded as one fixed body for the pelvis and one multibody per limb hanging
+//! from it; joint motors whose force is capped at the joint's effort limit, limits kept in
+//! the solver only near their stops ([`RobotBody::watch_limits`]), and the map from URDF joint
+//! and link names to Rapier's bodies and frames ([`RobotBody::link_frame`]).
 
 use super::merge::merge_fixed_links;
 use super::Kinematics;
