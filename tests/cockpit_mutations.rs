@@ -211,8 +211,8 @@ fn an_emergency_stop_that_turns_the_wheel() {
     assert_caught(
         "estop_turns",
         CENTRAL,
-        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'WorkWithLever'",
-        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'wheel.ToLeft' 'wheel.Break' 'WorkWithLever'",
+        "'brake.Press' 'brake.Hold' 'brake.Hold' 'WorkWithLever'",
+        "'brake.Press' 'brake.Hold' 'brake.Hold' 'wheel.ToLeft' 'wheel.Break' 'WorkWithLever'",
         ViolationKind::WheelNotAsIntended,
     );
 }
@@ -245,8 +245,8 @@ fn a_stop_that_selects_neutral_before_the_car_stands() {
     assert_caught(
         "stop_no_holds",
         CENTRAL,
-        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
-        "'clutch.ClutchIn' 'WorkWithLever' 'lever.ToN'",
+        "'brake.Press' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        "'brake.Press' 'WorkWithLever' 'lever.ToN'",
         ViolationKind::CoastingInNeutral,
     );
 }
@@ -267,8 +267,8 @@ fn the_handbrake_pulled_while_braking_to_a_stop() {
     assert_caught(
         "handbrake_moving",
         CENTRAL,
-        "'clutch.ClutchIn' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
-        "'clutch.ClutchIn' 'WorkWithHandbrake' 'handbrake.Engage' 'StopWorkWithHandbrake' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        "'brake.Press' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
+        "'brake.Press' 'WorkWithHandbrake' 'handbrake.Engage' 'StopWorkWithHandbrake' 'brake.Hold' 'brake.Hold' 'brake.Hold' 'WorkWithLever' 'lever.ToN'",
         ViolationKind::HandbrakeWhileMoving,
     );
 }

@@ -9,7 +9,9 @@
 use crate::physics_plant::{car_frame_sample, car_signal_row, CAR_COLUMNS};
 use crate::trace::{common_signal_columns, common_signal_row, PlantPose, TracedPlant};
 use chauffeur_interpreter::action::Gear as LeverGear;
-use chauffeur_interpreter::plant::{KinematicPlant, Layered, Plant, PlantEvent, PlantLayer};
+use chauffeur_interpreter::plant::{
+    CarReading, KinematicPlant, Layered, Plant, PlantEvent, PlantLayer,
+};
 use chauffeur_interpreter::Control;
 use chauffeur_physics::cockpit::{CockpitConfig, Gear};
 use chauffeur_physics::vehicle::{Controls, Vehicle, VehicleSetup, VehicleState};
@@ -53,6 +55,13 @@ fn gear(gear: LeverGear) -> Gear {
 }
 
 impl PlantLayer for KinematicCar {
+    fn car(&self, _plant: &dyn Plant) -> Option<CarReading> {
+        Some(crate::physics_plant::car_reading(
+            self.vehicle.state(),
+            self.vehicle.spec(),
+        ))
+    }
+
     fn advance(&mut self, plant: &mut dyn Plant, dt_s: f64) -> Vec<PlantEvent> {
         let mut events = plant.advance(dt_s);
         let reading = plant.controls();
@@ -96,7 +105,7 @@ impl TracedPlant for Layered<KinematicPlant, KinematicCar> {
         pose.frames.push(car_frame_sample(self.layer.state()));
     }
 
-    fn car(&self) -> Option<VehicleState> {
+    fn vehicle_state(&self) -> Option<VehicleState> {
         Some(*self.layer.state())
     }
 }

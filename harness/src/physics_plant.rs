@@ -631,6 +631,13 @@ impl Plant for PhysicsPlant {
         self.push_force_limit_n
     }
 
+    fn car(&self) -> Option<chauffeur_interpreter::plant::CarReading> {
+        Some(car_reading(
+            self.world.vehicle()?,
+            self.world.vehicle_spec()?,
+        ))
+    }
+
     fn controls(&self) -> ControlReading {
         let physics = &self.world.world;
         let travel = [Control::Accelerator, Control::Brake, Control::Clutch].map(|control| {
@@ -837,7 +844,7 @@ impl Plant for PhysicsPlant {
 }
 
 impl crate::trace::TracedPlant for PhysicsPlant {
-    fn car(&self) -> Option<chauffeur_physics::vehicle::VehicleState> {
+    fn vehicle_state(&self) -> Option<chauffeur_physics::vehicle::VehicleState> {
         self.world.vehicle().copied()
     }
 
@@ -970,6 +977,22 @@ impl crate::trace::TracedPlant for PhysicsPlant {
         if let Some(car) = self.world.vehicle() {
             car_signal_row(car, row);
         }
+    }
+}
+
+/// The car as the execution modules sense it: its state after the last step, and its
+/// engine's idle and stall speeds from its specification.
+pub fn car_reading(
+    car: &chauffeur_physics::vehicle::VehicleState,
+    spec: &chauffeur_physics::vehicle::VehicleSpec,
+) -> chauffeur_interpreter::plant::CarReading {
+    chauffeur_interpreter::plant::CarReading {
+        speed_mps: car.forward_mps,
+        engine_rpm: car.engine_rpm,
+        idle_rpm: spec.engine.idle_rpm,
+        stall_rpm: spec.engine.stall_rpm,
+        clutch_bite_travel: spec.clutch.bite_travel,
+        clutch_engaged_travel: spec.clutch.engaged_travel,
     }
 }
 

@@ -278,3 +278,113 @@ fn the_kinematic_plant_drives_the_same_car_from_its_ideal_controls() {
     assert!(summary.success, "{out}");
     assert_eq!(summary.car.map(|c| c.engine_stalls), Some(0));
 }
+
+/// A scenario on the road with the bundled cockpit and system: `commands` one after another,
+/// `road` the `[road]` table's lines.
+fn road_scenario(plant: &str, commands: &[&str], road: &str) -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let mut text = format!(
+        "cockpit = \"{0}/cockpit/compact_car_assisted.toml\"\nsystem = \"{0}/systems/cockpit.toml\"\nplant = \"{plant}\"\nseed = 1\n",
+        root.display()
+    );
+    for command in commands {
+        text.push_str(&format!("[[command]]\nname = \"{command}\"\n"));
+    }
+    text.push_str(&format!("[road]\n{road}\n"));
+    chauffeur_harness::scenario::parse_scenario(Path::new("road.toml"), &text)
+        .unwrap_or_else(|e| panic!("{}", e[0].1.header(&e[0].0)))
+}
+
+fn lines_of(out: &str) -> Vec<serde_json::Value> {
+    out.lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect()
+}
+
+#[test]
+fn a_command_that_misses_what_it_meant_for_the_car_is_a_fault_naming_the_figure() {
+    // The car starts in the rightmost lane: there is none to its right.
+    let scenario = road_scenario("kinematic", &["StartOff", "ChangeLaneRight"], "");
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(!summary.success, "{out}");
+    assert_eq!(summary.end, chauffeur_harness::run::RunEnd::Fault);
+    assert_eq!(summary.faults, 1);
+    let lines = lines_of(&out);
+    assert_eq!(lines[0]["command"], "StartOff");
+    assert_eq!(lines[0]["faults"], serde_json::json!([]), "{}", lines[0]);
+    assert_eq!(lines[1]["command"], "ChangeLaneRight");
+    assert_eq!(
+        lines[1]["faults"],
+        serde_json::json!([
+            "car: ChangeLaneRight is a lane change to the right, but the car is in lane 1 and \
+             there is no lane on that side"
+        ])
+    );
+    // The run stopped there: the summary follows.
+    assert_eq!(lines.len(), 3, "{out}");
+    // On a road of three lanes the same lane change goes left and is judged by its offset:
+    // the grammar's fixed S-curve moves the car well under a lane at this speed.
+    let scenario = road_scenario("kinematic", &["StartOff", "ChangeLaneLeft"], "lanes = 3");
+    let (out, _) = output(&scenario, Timing::Async);
+    let lines = lines_of(&out);
+    let fault = lines[1]["faults"][0].as_str().expect("a fault");
+    assert!(
+        fault.starts_with("car: ChangeLaneLeft ended ")
+            && fault
+                .ends_with("a lane change into lane 2 ends at 3.500 ± 0.5 m, heading within ±2°"),
+        "{fault}"
+    );
+}
+
+#[test]
+fn a_stop_is_at_rest_and_reports_its_distance_against_a_humans() {
+    let scenario = road_scenario(
+        "kinematic",
+        &["StartOff", "Accelerate", "EmergencyStop", "Park", "Finish"],
+        "",
+    );
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(summary.success, "{out}");
+    let lines = lines_of(&out);
+    let stop = &lines[2];
+    assert_eq!(stop["command"], "EmergencyStop");
+    let car = &stop["car"];
+    assert!(car["speed_mps"].as_f64().unwrap().abs() < 0.05, "{car}");
+    let stopping = &car["stopping"];
+    let v = stopping["from_speed_mps"].as_f64().expect("a speed");
+    assert!(v > 1.0, "{stopping}");
+    let human = stopping["human_distance_m"].as_f64().unwrap();
+    assert!(
+        (human - (v * 0.7 + v * v / 16.0)).abs() < 1e-5,
+        "{stopping}"
+    );
+    let distance = stopping["distance_m"].as_f64().unwrap();
+    assert!(distance > 0.0 && distance.is_finite(), "{stopping}");
+    // Only a command meant to leave the car at rest reports a stop.
+    assert!(lines[0]["car"].get("stopping").is_none(), "{}", lines[0]);
+    assert!(lines[3]["car"].get("stopping").is_none(), "{}", lines[3]);
+}
+
+#[test]
+fn a_hill_start_on_ten_percent_moves_off_without_a_stall_and_parks_held() {
+    let scenario = road_scenario(
+        "kinematic",
+        &["StartOff", "Accelerate", "Stop", "Park", "Finish"],
+        "slope_percent = 10.0",
+    );
+    let (out, summary) = output(&scenario, Timing::Async);
+    assert!(summary.success, "{out}");
+    let car = summary.car.expect("car figures");
+    assert_eq!(car.engine_stalls, 0);
+    let lines = lines_of(&out);
+    let start = &lines[0]["car"];
+    assert_eq!(start["gear"], "1", "{start}");
+    assert!(start["speed_mps"].as_f64().unwrap() >= 0.5, "{start}");
+    // Parked on the slope and held there by the handbrake while the hands let go.
+    let parked = &lines[4]["car"];
+    assert!(
+        parked["speed_mps"].as_f64().unwrap().abs() < 0.05,
+        "{parked}"
+    );
+    assert!(car.car_distance_m > 0.0, "{car:?}");
+}

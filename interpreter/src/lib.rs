@@ -48,5 +48,5 @@ pub use model::{CockpitModel, ModelConfig, RimGrip, Violation, ViolationKind};
 pub use plant::{KinematicConfig, KinematicPlant, Plant};
 pub use referee::Referee;
 pub use schedule::{schedule, SyncGroup, Tick};
-pub use task::{Side, TaskIntent, WheelIntent};
+pub use task::{CarIntent, Side, TaskIntent, WheelIntent};
 pub use verify::{verify, Bound, Finding, Path, Refusal, Report, VerifyConfig, VerifyError};

@@ -60,6 +60,30 @@ impl Side {
     }
 }
 
+/// Where a task means to leave the car itself (judged on a simulated car, where there is one;
+/// the discrete model has its own rules).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CarIntent {
+    /// Nothing said.
+    #[default]
+    Any,
+    /// Moving forward in first, the engine running (a start off).
+    MovingOff,
+    /// At rest (a stop). A task that ends parked is at rest with the handbrake on.
+    AtRest,
+}
+
+impl CarIntent {
+    /// The bindings file's word for it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CarIntent::Any => "any",
+            CarIntent::MovingOff => "moving_off",
+            CarIntent::AtRest => "at_rest",
+        }
+    }
+}
+
 /// What a planner command intends.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TaskIntent {
@@ -69,6 +93,8 @@ pub struct TaskIntent {
     pub lane_change: Option<Side>,
     /// Whether it must leave the car parked: stopped, the handbrake on.
     pub ends_parked: bool,
+    /// Where it leaves the car (`car = "moving_off"` or `"at_rest"`).
+    pub car: CarIntent,
 }
 
 /// One `[[task]]` table as written.
@@ -81,6 +107,7 @@ pub(crate) struct RawTask {
     lane_change: Option<Spanned<String>>,
     #[serde(default)]
     ends_parked: bool,
+    car: Option<Spanned<String>>,
 }
 
 /// How far a task may mean to turn the wheel, each way: the binding's arc limit (any car's wheel
@@ -154,10 +181,48 @@ impl RawTask {
                 "a lane change ends with the wheel where it began (an S-curve): remove the angle",
             ));
         }
+        let car = self.car_intent(lane_change.is_some())?;
         Ok(TaskIntent {
             wheel,
             lane_change,
             ends_parked: self.ends_parked,
+            car,
         })
+    }
+
+    /// The `car` field, checked against the rest of the table: a lane change and a parked end
+    /// each say where the car is already.
+    fn car_intent(&self, lane_change: bool) -> Result<CarIntent, Diagnostic> {
+        let Some(car) = &self.car else {
+            return Ok(CarIntent::Any);
+        };
+        let intent = match car.get_ref().as_str() {
+            "moving_off" => CarIntent::MovingOff,
+            "at_rest" => CarIntent::AtRest,
+            other => {
+                return Err(Diagnostic::new(
+                    Code::BindingSyntax,
+                    format!("unknown `car` value `{other}`"),
+                    Label::new(span(car), "here"),
+                )
+                .with_help("expected `moving_off` or `at_rest`"))
+            }
+        };
+        let clash = if lane_change {
+            Some("a lane change leaves the car moving in the next lane")
+        } else if self.ends_parked {
+            Some("a task that ends parked leaves the car at rest with the handbrake on")
+        } else {
+            None
+        };
+        match clash {
+            Some(why) => Err(Diagnostic::new(
+                Code::BindingSyntax,
+                "a task gives `car` as well as what already says where the car ends",
+                Label::new(span(car), "here"),
+            )
+            .with_help(format!("{why}: remove `car`"))),
+            None => Ok(intent),
+        }
     }
 }

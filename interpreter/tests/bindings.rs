@@ -270,4 +270,41 @@ fn a_task_table_names_a_planner_command_once_and_checks_its_fields() {
         "`task.ends_parked` is an integer, expected a boolean",
         Code::BindingSyntax,
     );
+    task_refused(
+        "command = \"Accelerate\"\ncar = \"flying\"",
+        "\"flying\"",
+        "unknown `car` value `flying`",
+        Code::BindingSyntax,
+    );
+    task_refused(
+        "command = \"Accelerate\"\ncar = 3",
+        "3",
+        "`task.car` is an integer, expected a string",
+        Code::BindingSyntax,
+    );
+    for clash in ["lane_change = \"left\"", "ends_parked = true"] {
+        task_refused(
+            &format!("command = \"Accelerate\"\n{clash}\ncar = \"at_rest\""),
+            "\"at_rest\"",
+            "a task gives `car` as well as what already says where the car ends",
+            Code::BindingSyntax,
+        );
+    }
+}
+
+#[test]
+fn the_cockpit_says_where_its_tasks_leave_the_car() {
+    let (system, text) = cockpit();
+    let file = SourceFile::new("b.toml", &text);
+    let bindings = load_bindings(&file, &system).unwrap_or_else(|d| panic!("{d:?}"));
+    use chauffeur_interpreter::CarIntent;
+    for (command, car) in [
+        ("StartOff", CarIntent::MovingOff),
+        ("Stop", CarIntent::AtRest),
+        ("EmergencyStop", CarIntent::AtRest),
+        ("Accelerate", CarIntent::Any),
+        ("Park", CarIntent::Any),
+    ] {
+        assert_eq!(bindings.task(command).car, car, "{command}");
+    }
 }

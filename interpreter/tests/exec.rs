@@ -980,3 +980,135 @@ fn an_engine_stall_is_a_fault_in_the_action_that_let_the_clutch_up() {
     assert_eq!(fault.terminals(), "clutch.CUP");
     assert!(fault.to_string().contains("the engine stalled"), "{fault}");
 }
+
+/// A kinematic plant with a toy car whose clutch is let up in too high a gear: the gearbox
+/// side turns at 400 rpm, below the engine's 500 rpm stall, so a clutch let up at the planned
+/// pace drags the idling engine to a stall within a tenth of a second; one slipped (held
+/// where the idle controller can carry it) speeds the car up until the two speeds meet.
+/// `sensed`: whether the plant tells the execution modules of its car.
+struct ToyCar {
+    sensed: bool,
+    /// Whether the clutch has been pressed down (before that the gear is not yet in).
+    down: bool,
+    engine_rpm: f64,
+    gearbox_rpm: f64,
+    stalled: bool,
+    min_engine_rpm: f64,
+}
+
+impl ToyCar {
+    const IDLE_RPM: f64 = 750.0;
+    const STALL_RPM: f64 = 500.0;
+    const RAD_S_PER_RPM: f64 = std::f64::consts::TAU / 60.0;
+
+    fn new(sensed: bool) -> ToyCar {
+        ToyCar {
+            sensed,
+            down: false,
+            engine_rpm: ToyCar::IDLE_RPM,
+            gearbox_rpm: 400.0,
+            stalled: false,
+            min_engine_rpm: ToyCar::IDLE_RPM,
+        }
+    }
+
+    /// The clutch's capacity at `travel`, N·m: none above 0.55, 100 below 0.25.
+    fn capacity_nm(travel: f64) -> f64 {
+        let x = ((0.55 - travel) / 0.3).clamp(0.0, 1.0);
+        100.0 * x * x * (3.0 - 2.0 * x)
+    }
+}
+
+impl PlantLayer for ToyCar {
+    fn car(&self, _inner: &dyn Plant) -> Option<chauffeur_interpreter::plant::CarReading> {
+        self.sensed
+            .then_some(chauffeur_interpreter::plant::CarReading {
+                speed_mps: self.gearbox_rpm / 200.0,
+                engine_rpm: if self.stalled { 0.0 } else { self.engine_rpm },
+                idle_rpm: ToyCar::IDLE_RPM,
+                stall_rpm: ToyCar::STALL_RPM,
+                clutch_bite_travel: 0.55,
+                clutch_engaged_travel: 0.25,
+            })
+    }
+
+    fn advance(&mut self, plant: &mut dyn Plant, dt_s: f64) -> Vec<PlantEvent> {
+        let mut events = plant.advance(dt_s);
+        let travel = plant.controls().travel(Control::Clutch);
+        self.down |= travel > 0.9;
+        let capacity = if self.down {
+            ToyCar::capacity_nm(travel)
+        } else {
+            0.0
+        };
+        let steps = 100;
+        let h = dt_s / steps as f64;
+        for _ in 0..steps {
+            if self.stalled {
+                break;
+            }
+            // The idle controller's torque, and the clutch's toward the gearbox's speed (the
+            // engine 0.15 kg·m², the car behind the gearbox 5 kg·m²).
+            let engine_nm = (0.2 * (ToyCar::IDLE_RPM - self.engine_rpm)).clamp(0.0, 40.0);
+            let slip = self.engine_rpm - self.gearbox_rpm;
+            let clutch_nm = capacity.min(slip.abs() * 20.0) * slip.signum();
+            self.engine_rpm += (engine_nm - clutch_nm) / 0.15 * h / ToyCar::RAD_S_PER_RPM;
+            self.gearbox_rpm += clutch_nm / 5.0 * h / ToyCar::RAD_S_PER_RPM;
+            self.min_engine_rpm = self.min_engine_rpm.min(self.engine_rpm);
+            if self.engine_rpm < ToyCar::STALL_RPM {
+                self.stalled = true;
+                events.push(PlantEvent::EngineStall {
+                    car_speed_mps: self.gearbox_rpm / 200.0,
+                });
+            }
+        }
+        events
+    }
+}
+
+#[test]
+fn a_clutch_let_up_follows_the_engine_where_the_plant_senses_a_car() {
+    let (_, bindings) = load();
+    let plan = plan(&bindings, None, &["clutch.LFC", "clutch.CDN", "clutch.CUP"]);
+    let run_on = |sensed: bool| {
+        let mut plant = Layered::new(
+            KinematicPlant::new(KinematicConfig::default()),
+            ToyCar::new(sensed),
+        );
+        let report = run(&plan, &bindings, &mut plant, Timing::Async);
+        (report, plant.layer)
+    };
+    // Unsensed, the clutch comes up at the planned pace and stalls the engine.
+    let (report, car) = run_on(false);
+    let fault = report.faults.first().expect("the stall is a fault");
+    assert!(
+        matches!(fault.kind, FaultKind::EngineStall { .. }),
+        "{fault}"
+    );
+    assert!(car.stalled);
+    // Sensed, the release waits on the engine: no stall, the engine never below 600 rpm, the
+    // clutch fully up in the end with the two speeds together, later than planned by the
+    // slipping and within the release's limit.
+    let (report, car) = run_on(true);
+    assert!(report.faults.is_empty(), "{:?}", report.faults);
+    assert!(!car.stalled);
+    assert!(car.min_engine_rpm > 600.0, "{}", car.min_engine_rpm);
+    assert!(
+        (car.engine_rpm - car.gearbox_rpm).abs() < 5.0,
+        "{} against {}",
+        car.engine_rpm,
+        car.gearbox_rpm
+    );
+    let took_s = |report: &chauffeur_interpreter::ExecReport| {
+        let cup = report.executed.last().expect("the release ran");
+        assert_eq!(cup.action, "clutch.CUP");
+        cup.end_s - cup.start_s
+    };
+    let mut carless = KinematicPlant::new(KinematicConfig::default());
+    let planned_s = took_s(&run(&plan, &bindings, &mut carless, Timing::Async));
+    let slipped_s = took_s(&report);
+    assert!(
+        slipped_s > planned_s + 1.0 && slipped_s < planned_s + 12.0,
+        "{slipped_s} s against {planned_s} s without a car"
+    );
+}

@@ -65,9 +65,9 @@ HEADER = """\
 #                    steps left, four right, two left (out, through zero, back: the heading
 #                    returns), then the signal off
 #   ChangeLaneRight  the same to the right
-#   Stop             (straight ahead) off the throttle, brake to 2/3, clutch down, hold the
+#   Stop             (straight ahead) off the throttle, clutch down, brake to 2/3, hold the
 #                    brake until stopped, neutral, clutch up; the brake stays held
-#   EmergencyStop    (any angle, the wheel kept) off the throttle, full brake, clutch down,
+#   EmergencyStop    (any angle, the wheel kept) off the throttle, clutch down, full brake,
 #                    hold until stopped, neutral, clutch up; the brake stays held
 #   Park             from stopped: handbrake on before the foot leaves the brake; neutral
 #                    stays (the engine runs: a gear with the clutch up would stall)
@@ -147,10 +147,12 @@ def lane_change(side):
 
 
 def brake_to_a_stop(presses, holds):
+    # The clutch goes down before the brake: braked in gear, the engine turns with the wheels
+    # and stalls below its idle speed (measured on the simulated car: in third at 2.98 m/s,
+    # before the left foot was on the clutch).
     return (
-        ["accelerator.Lift", "FootToBrake"]
+        ["accelerator.Lift", "clutch.ClutchIn", "FootToBrake"]
         + ["brake.Press"] * presses
-        + ["clutch.ClutchIn"]
         + ["brake.Hold"] * holds
         + with_lever("ToN")
         + ["clutch.ClutchOut"]

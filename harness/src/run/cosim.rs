@@ -60,6 +60,8 @@ pub enum Step {
 struct Open {
     task: usize,
     arrived_s: f64,
+    /// Where the car was when it arrived (with a `[road]`).
+    car_from: Option<super::car::CarMark>,
     dispatched: Vec<String>,
     terminals: Vec<String>,
     kind: OpenKind,
@@ -152,6 +154,8 @@ pub struct Run<'s> {
     latencies: Latencies,
     /// The car, when the scenario has a `[road]`.
     car: Option<super::car::CarTrack>,
+    /// A command that did not leave the car where it meant to (it stops the run).
+    car_miss: Option<super::car::CarMiss>,
     /// The planner command of each task (`None`: the end of input).
     task_commands: Vec<Option<String>>,
     /// The executor's finished actions told to the sink so far.
@@ -277,6 +281,7 @@ impl<'s> Run<'s> {
             n_completed: 0,
             latencies: Latencies::default(),
             car: scenario.road().map(super::car::CarTrack::new),
+            car_miss: None,
             task_commands: Vec::new(),
             actions_told: 0,
             period_told_s: None,
@@ -384,6 +389,9 @@ impl<'s> Run<'s> {
         }
         // Completions first: a command waiting on its predecessor arrives in this period.
         self.write_completed(sink)?;
+        if self.car_miss.is_some() {
+            return Ok(Pass::Over(RunEnd::Fault));
+        }
         let reacted = self.arrive(now, sink)?;
         if !reacted && self.end_of_input_due() {
             self.end_input(now, sink)?;
@@ -399,7 +407,7 @@ impl<'s> Run<'s> {
         let step = self.step_executor();
         // Only with a road: a run without one asks the plant nothing more per period.
         if let Some(track) = &mut self.car {
-            if let Some(car) = self.plant.car() {
+            if let Some(car) = self.plant.vehicle_state() {
                 track.observe(&car);
             }
         }
@@ -436,14 +444,26 @@ impl<'s> Run<'s> {
                 if matches!(done.kind, OpenKind::Command { .. }) {
                     self.n_completed += 1;
                 }
-                let line = finished(
+                let judgement = self.judge_car(&done);
+                let miss = judgement.miss.as_ref().map(ToString::to_string);
+                let mut line = finished(
                     done,
                     self.executor.plan(),
                     self.executor.report(),
                     true,
-                    &[],
+                    miss.as_slice(),
                 );
+                if let (Finished::Command(command), Some(car)) = (&mut line, &self.car) {
+                    command.car = car.at().map(|at| super::CarAt {
+                        stopping: judgement.stopping,
+                        ..at
+                    });
+                }
                 self.write(&line, sink)?;
+                if judgement.miss.is_some() {
+                    self.car_miss = judgement.miss;
+                    return Ok(());
+                }
             } else {
                 k += 1;
             }
@@ -451,10 +471,34 @@ impl<'s> Run<'s> {
         Ok(())
     }
 
+    /// The car at the end of `done`'s task judged against what its command meant and the
+    /// model's car after it (nothing without a `[road]`, or for the end of input).
+    fn judge_car(&self, done: &Open) -> super::car::Judgement {
+        let (Some(track), OpenKind::Command { command, .. }) = (&self.car, &done.kind) else {
+            return super::car::Judgement::default();
+        };
+        let model = self
+            .executor
+            .plan()
+            .ticks()
+            .iter()
+            .rev()
+            .find(|tick| tick.task == done.task)
+            .map(|tick| tick.model_after.motion());
+        track.judge(
+            command,
+            &self.scenario.bindings().task(command),
+            model,
+            self.plant.controls().handbrake.on,
+            done.car_from,
+        )
+    }
+
     fn write(&mut self, line: &Finished, sink: &mut dyn Sink) -> Result<(), RunFailure> {
         let with_car;
         let line = match (line, &self.car) {
-            (Finished::Command(command), Some(car)) => {
+            // A completed command's line has its car already.
+            (Finished::Command(command), Some(car)) if command.car.is_none() => {
                 with_car = Finished::Command(CommandLine {
                     car: car.at(),
                     ..command.clone()
@@ -514,6 +558,7 @@ impl<'s> Run<'s> {
                 self.open.push(Open {
                     task,
                     arrived_s: now,
+                    car_from: self.car.as_ref().and_then(|c| c.mark()),
                     dispatched: reaction.dispatched().to_vec(),
                     terminals: self.names(&reaction),
                     kind: OpenKind::Command {
@@ -568,6 +613,7 @@ impl<'s> Run<'s> {
         self.open.push(Open {
             task,
             arrived_s: now,
+            car_from: self.car.as_ref().and_then(|c| c.mark()),
             dispatched: ending.dispatched().to_vec(),
             terminals: self.names(&ending),
             kind: OpenKind::End {
@@ -687,7 +733,7 @@ impl<'s> Run<'s> {
             policy: self.policy.as_str(),
             timing: timing_name(self.timing),
             seed: self.scenario.seed(),
-            success: end == RunEnd::Finished && report.faults.is_empty(),
+            success: end == RunEnd::Finished && report.faults.is_empty() && self.car_miss.is_none(),
             end,
             sim_s: micro(sim_s),
             wall_s: wall_time.then_some(micro(wall_s)),
@@ -703,7 +749,7 @@ impl<'s> Run<'s> {
             arrived: self.next,
             ignored: self.n_ignored,
             completed: self.n_completed,
-            faults: report.faults.len(),
+            faults: report.faults.len() + usize::from(self.car_miss.is_some()),
             regrabs: report.n_regrabs,
             comparisons: report.n_comparisons,
             actions: report.executed.len(),

@@ -39,12 +39,16 @@ mod error;
 mod record;
 mod sink;
 
+pub use car::{
+    CarMiss, CarMissKind, AT_REST_MPS, HUMAN_BRAKING_MPS2, HUMAN_REACTION_S,
+    LANE_HEADING_TOLERANCE_DEG, LANE_OFFSET_TOLERANCE_M, MOVING_OFF_MPS,
+};
 pub use cosim::{Run, RunOptions, Step};
 pub use error::{RunError, RunErrorKind, RunFailure};
 pub(crate) use record::micro;
 pub use record::{
     CarAt, CarSummary, CommandLine, CommandOutcome, EndLine, Execution, Finished, IgnoreDetail,
-    RunEnd, RunOutcome, Summary,
+    RunEnd, RunOutcome, Stopping, Summary,
 };
 pub use sink::{ActionEvent, JsonLines, ProgressSink, Reacted, Sink, Tee, TraceSink};
 

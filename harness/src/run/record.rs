@@ -74,6 +74,20 @@ pub struct CarAt {
     pub gear: &'static str,
     /// Whether the engine has stalled.
     pub stalled: bool,
+    /// For a command meant to leave the car at rest, begun moving: how far it took.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopping: Option<Stopping>,
+}
+
+/// A stop's distance, against a human driver's from the same speed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Stopping {
+    /// The speed when the command arrived, m/s.
+    pub from_speed_mps: f64,
+    /// The distance from there to where the car ended, m.
+    pub distance_m: f64,
+    /// A human's from the same speed: a reaction of 0.7 s, then 8 m/s² (v·0.7 + v²/16).
+    pub human_distance_m: f64,
 }
 
 /// What the car did over a run, in its summary (absent without a `[road]`).

@@ -61,7 +61,7 @@ pub trait TracedPlant: Plant {
 
     /// The simulated car's state, if the plant drives one (the physics plant with a
     /// scenario's `[road]`).
-    fn car(&self) -> Option<chauffeur_physics::vehicle::VehicleState> {
+    fn vehicle_state(&self) -> Option<chauffeur_physics::vehicle::VehicleState> {
         None
     }
 }

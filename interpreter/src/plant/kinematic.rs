@@ -21,9 +21,9 @@
 //!   between limbs and controls.
 
 use super::{
-    pedal_index, CockpitGeometry, ControlReading, ControlReference, GrabSite, Grasp, GraspRefusal,
-    HandbrakeReading, LeverReading, LimbCommand, LimbLimits, LimbState, Plant, PlantEvent,
-    Tolerances, Vec3,
+    pedal_index, CarReading, CockpitGeometry, ControlReading, ControlReference, GrabSite, Grasp,
+    GraspRefusal, HandbrakeReading, LeverReading, LimbCommand, LimbLimits, LimbState, Plant,
+    PlantEvent, Tolerances, Vec3,
 };
 use crate::action::{Control, Grip, Limb, StalkPosition};
 use std::f64::consts::TAU;
@@ -403,6 +403,11 @@ impl Plant for KinematicPlant {
 
     fn contact_force_n(&self, limb: Limb) -> f64 {
         self.bodies[limb.index()].strain_m * self.config.grip_stiffness_n_per_m
+    }
+
+    /// It drives no car (a layer over it may: the harness's `KinematicCar`).
+    fn car(&self) -> Option<CarReading> {
+        None
     }
 
     fn controls(&self) -> ControlReading {

@@ -10,8 +10,8 @@
 //! is added to [`PlantLayer`] with its pass-through default.
 
 use super::{
-    CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, LimbCommand, LimbLimits,
-    LimbState, Plant, PlantEvent, Tolerances,
+    CarReading, CockpitGeometry, ControlReading, GrabSite, Grasp, GraspRefusal, LimbCommand,
+    LimbLimits, LimbState, Plant, PlantEvent, Tolerances,
 };
 use crate::action::{Control, Grip, Limb};
 
@@ -70,6 +70,10 @@ pub trait PlantLayer {
     /// [`Plant::controls`].
     fn controls(&self, inner: &dyn Plant) -> ControlReading {
         inner.controls()
+    }
+    /// [`Plant::car`].
+    fn car(&self, inner: &dyn Plant) -> Option<CarReading> {
+        inner.car()
     }
     /// [`Plant::grab_site`].
     fn grab_site(&self, inner: &dyn Plant, control: Control, grip: &Grip) -> Option<GrabSite> {
@@ -159,6 +163,10 @@ impl<P: Plant, L: PlantLayer> Plant for Layered<P, L> {
         self.layer.on_read();
         self.layer.controls(&self.inner)
     }
+    fn car(&self) -> Option<CarReading> {
+        self.layer.on_read();
+        self.layer.car(&self.inner)
+    }
     fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
         self.layer.on_read();
         self.layer.grab_site(&self.inner, control, grip)
@@ -220,6 +228,9 @@ impl<P: Plant + ?Sized> Plant for &mut P {
     }
     fn controls(&self) -> ControlReading {
         (**self).controls()
+    }
+    fn car(&self) -> Option<CarReading> {
+        (**self).car()
     }
     fn grab_site(&self, control: Control, grip: &Grip) -> Option<GrabSite> {
         (**self).grab_site(control, grip)

@@ -116,6 +116,26 @@ impl ControlReading {
     }
 }
 
+/// The car as sensed, on a plant that drives one: what the execution modules correct their
+/// motions by (a clutch let up against the engine's speed), in the grammar's place.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CarReading {
+    /// Speed along the car, m/s (positive forward).
+    pub speed_mps: f64,
+    /// The engine's speed, rpm (0 stalled).
+    pub engine_rpm: f64,
+    /// The speed its idle controller holds, rpm.
+    pub idle_rpm: f64,
+    /// Below this speed it stalls, rpm.
+    pub stall_rpm: f64,
+    /// The clutch pedal's travel where the clutch begins to carry torque (its bite point) and
+    /// where it carries all it can (its engaged end), fractions of full travel: what a driver
+    /// learns of a car's clutch.
+    pub clutch_bite_travel: f64,
+    /// See `clutch_bite_travel`.
+    pub clutch_engaged_travel: f64,
+}
+
 /// A reference in a control's own space, for the limb that holds it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ControlReference {
@@ -268,6 +288,9 @@ pub trait Plant {
 
     /// Every control's position.
     fn controls(&self) -> ControlReading;
+
+    /// The car, if the plant drives one (`None`: the car frame only moves as told).
+    fn car(&self) -> Option<CarReading>;
 
     /// Where a grab point of a control is now and how a limb comes onto it; `None` if the
     /// control has no such point.

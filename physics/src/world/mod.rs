@@ -335,6 +335,11 @@ impl SeatedWorld {
         self.vehicle.as_ref().map(|v| v.state())
     }
 
+    /// The driven car's specification, if the car is driven.
+    pub fn vehicle_spec(&self) -> Option<&crate::vehicle::VehicleSpec> {
+        self.vehicle.as_ref().map(|v| v.spec())
+    }
+
     /// What the cockpit's mechanisms do to the car now: each pedal's travel, the lever's gear,
     /// the handbrake's angle over its full travel and the wheel's angle.
     pub fn vehicle_controls(&self) -> Controls {
