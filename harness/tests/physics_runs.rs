@@ -17,7 +17,13 @@ use chauffeur_interpreter::Timing;
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
-const BUNDLED: &[&str] = &["start_off", "lane_change", "parking", "emergency_stop"];
+const BUNDLED: &[&str] = &[
+    "start_off",
+    "lane_change",
+    "parking",
+    "emergency_stop",
+    "hill_start",
+];
 
 fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
@@ -117,7 +123,12 @@ proptest! {
     fn short_random_valid_streams_run_on_the_physics_plant_with_no_fault(
         draws in prop::collection::vec((any::<u8>(), any::<u8>()), 1..=3),
     ) {
-        let mut scenario = scenario("start_off", 1, false);
+        // The lane change's files, calm and with no road: a random stream's lane change to a
+        // side with no lane would be the car's fault, not the execution's.
+        let mut scenario = scenario("lane_change", 1, false);
+        scenario
+            .reseed(1, Disturbed::Calm)
+            .unwrap_or_else(|errors| panic!("{} errors", errors.len()));
         // Drawn with the scenario's policy (`first`), so every command is accepted in the run.
         let config = StreamConfig {
             policy: DrawPolicy::First,

@@ -5,7 +5,7 @@
 
 use chauffeur_diagnostics::SourceFile;
 use chauffeur_harness::sweep::PlainSweepLines;
-use chauffeur_harness::sweep::{column, summary_fields, SUMMARY_COLUMNS};
+use chauffeur_harness::sweep::{column, summary_fields, CAR_SUMMARY_COLUMNS, SUMMARY_COLUMNS};
 use chauffeur_harness::sweep::{grid_len, Shard};
 use chauffeur_harness::sweep::{load_sweep, merge, parse_sweep, report, run_sweep, SweepOptions};
 use chauffeur_harness::sweep::{MANIFEST, RUNS};
@@ -785,6 +785,7 @@ fn the_rows_hold_every_summary_field() {
     let mut expected: Vec<String> = SUMMARY_COLUMNS
         .iter()
         .chain(["min_joint_margin_rad"].iter())
+        .chain(CAR_SUMMARY_COLUMNS.iter())
         .map(|s| s.to_string())
         .collect();
     // The summary's JSON object is read back in key order; what counts is the same names.

@@ -392,7 +392,7 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
             .map(|t| t["child_frame_id"].as_str().unwrap().to_string())
             .collect()
     };
-    let first = frames_of(tf[0]);
+    let every = frames_of(tf[0]);
     let controls = [
         "steering_wheel",
         "accelerator_pedal",
@@ -402,6 +402,9 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
         "turn_signal_stalk",
         "handbrake",
     ];
+    // start_off drives the car on the road: its frame in the road's comes last.
+    let (car, first) = every.split_last().expect("frames");
+    assert_eq!(car, "car");
     assert_eq!(first[first.len() - controls.len()..], controls);
     let links = &first[..first.len() - controls.len()];
     // Every URDF link, once, in the URDF's order (those folded into another's body too: a
@@ -446,11 +449,12 @@ fn the_physics_run_has_joint_states_and_a_frame_per_link_and_control() {
                     );
                 }
             }
+            None if child == "car" => assert_eq!(parent, "road", "the car is on the road"),
             None => assert_eq!(parent, "car", "{child} is a root or a control"),
         }
     }
     for m in &tf {
-        assert_eq!(frames_of(m), first);
+        assert_eq!(frames_of(m), every);
         for t in m.json["transforms"].as_array().unwrap() {
             let r = &t["rotation"];
             let norm: f64 = ["x", "y", "z", "w"]

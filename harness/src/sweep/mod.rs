@@ -40,5 +40,5 @@ pub use merge::merge;
 pub use output::{open_for_run, Opened, OutputError, OutputErrorKind, LOCK, MANIFEST, RUNS};
 pub use progress::{PlainSweepLines, SweepBar, SweepProgress, SweepStatus};
 pub use report::{report, ReportOutcome};
-pub use row::{column, summary_fields, SUMMARY_COLUMNS};
+pub use row::{column, summary_fields, CAR_SUMMARY_COLUMNS, SUMMARY_COLUMNS};
 pub use runner::{default_jobs, run_sweep, SweepOptions, SweepOutcome};

@@ -4,7 +4,8 @@
 //! The columns are the grid's axes (`index`, `scenario`, `policy`, `disturbance`,
 //! `amplitude_scale`, `seed`), then the summary's fields as `chauffeur run --no-wall-time`
 //! writes them (nested ones as `controller_cycle_max_work.reactions`; the summary's own
-//! `scenario`, `policy` and `seed` are the axes' and not repeated), then `fault`: the run's
+//! `scenario`, `policy` and `seed` are the axes' and not repeated; the car's figures empty
+//! without a `[road]`), then `fault`: the run's
 //! faults in words, or why it has no summary. A run that could not start has `end = error`, one
 //! that panicked `end = panic`; their figures are empty. The wall-clock figures are left out so
 //! the same sweep gives the same bytes (the sweep's wall time is its own line, not a row's).
@@ -64,6 +65,17 @@ pub const SUMMARY_COLUMNS: [&str; 34] = [
     "controller_cycle_max_work.plant_commands",
 ];
 
+/// The summary's car figures (a scenario with a `[road]`; empty without), after
+/// `min_joint_margin_rad` as the summary writes them.
+pub const CAR_SUMMARY_COLUMNS: [&str; 6] = [
+    "car_distance_m",
+    "car_max_speed_mps",
+    "car_final_lateral_offset_m",
+    "engine_stalls",
+    "max_seat_longitudinal_mps2",
+    "max_seat_lateral_mps2",
+];
+
 /// The summary fields that repeat an axis, not written twice.
 const AXIS_IN_SUMMARY: [&str; 3] = ["scenario", "policy", "seed"];
 
@@ -72,7 +84,9 @@ pub fn columns() -> Vec<&'static str> {
     AXIS_COLUMNS
         .iter()
         .chain(SUMMARY_COLUMNS.iter())
-        .chain(["min_joint_margin_rad", "fault"].iter())
+        .chain(["min_joint_margin_rad"].iter())
+        .chain(CAR_SUMMARY_COLUMNS.iter())
+        .chain(["fault"].iter())
         .copied()
         .collect()
 }
@@ -87,7 +101,8 @@ pub fn column(name: &str) -> Option<usize> {
 pub const MAX_FIGURE: f64 = 1e12;
 
 /// The summary's columns that count (whole numbers from 0).
-const COUNT_COLUMNS: [&str; 21] = [
+const COUNT_COLUMNS: [&str; 22] = [
+    "engine_stalls",
     "commands",
     "arrived",
     "ignored",
@@ -274,6 +289,7 @@ pub fn summary_row(
     let mut row = axis_fields(sweep, point);
     row.extend(SUMMARY_COLUMNS.iter().map(|c| value(c)));
     row.push(value("min_joint_margin_rad"));
+    row.extend(CAR_SUMMARY_COLUMNS.iter().map(|c| value(c)));
     row.push(faults.join("; "));
     row
 }
@@ -296,6 +312,7 @@ pub fn failed_row(
         });
     }
     row.push(String::new());
+    row.extend(CAR_SUMMARY_COLUMNS.iter().map(|_| String::new()));
     row.push(why.to_string());
     row
 }
