@@ -14,7 +14,8 @@
 //!   `controller_cycle` benchmark's workload, once (the scenario loaded beforehand);
 //! - `perf_probe scenario`: one short scenario end to end — `scenarios/runs/start_off.toml`
 //!   read and checked from its files (cockpit, system and its grammars, bindings) and run on
-//!   the kinematic plant.
+//!   the kinematic plant, with its car on the road (`[road]`): the car's 2 ms steps, five a
+//!   control period, are most of its instructions (768 M against 91 M without the car).
 
 #[path = "../../grammar/benches/common.rs"]
 mod common;
