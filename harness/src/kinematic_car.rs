@@ -7,6 +7,7 @@
 //! kinematic plant has no bodies to load).
 
 use crate::physics_plant::{car_frame_sample, car_signal_row, CAR_COLUMNS};
+use crate::scenario::Road;
 use crate::trace::{common_signal_columns, common_signal_row, PlantPose, TracedPlant};
 use chauffeur_interpreter::action::Gear as LeverGear;
 use chauffeur_interpreter::plant::{
@@ -14,7 +15,7 @@ use chauffeur_interpreter::plant::{
 };
 use chauffeur_interpreter::Control;
 use chauffeur_physics::cockpit::{CockpitConfig, Gear};
-use chauffeur_physics::vehicle::{Controls, Vehicle, VehicleSetup, VehicleState};
+use chauffeur_physics::vehicle::{Controls, Vehicle, VehicleState};
 
 /// The car's step under the kinematic plant, s: the physics plant's closed-loop step.
 const CAR_STEP_S: f64 = 0.002;
@@ -24,14 +25,16 @@ const CAR_STEP_S: f64 = 0.002;
 pub struct KinematicCar {
     vehicle: Vehicle,
     handbrake_travel_rad: f64,
+    lane_width_m: f64,
 }
 
 impl KinematicCar {
-    /// The car of `setup` in `cockpit` (its steering ratio and clutch bite).
-    pub fn new(setup: &VehicleSetup, cockpit: &CockpitConfig) -> KinematicCar {
+    /// The car of `road` in `cockpit` (its steering ratio and clutch bite).
+    pub fn new(road: &Road, cockpit: &CockpitConfig) -> KinematicCar {
         KinematicCar {
-            vehicle: setup.in_cockpit(cockpit).build(CAR_STEP_S),
+            vehicle: road.vehicle.in_cockpit(cockpit).build(CAR_STEP_S),
             handbrake_travel_rad: cockpit.handbrake.travel_rad,
+            lane_width_m: road.lane_width_m,
         }
     }
 
@@ -59,6 +62,7 @@ impl PlantLayer for KinematicCar {
         Some(crate::physics_plant::car_reading(
             self.vehicle.state(),
             self.vehicle.spec(),
+            self.lane_width_m,
         ))
     }
 

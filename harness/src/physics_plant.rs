@@ -108,6 +108,9 @@ pub struct PhysicsPlantConfig {
     /// Where the seated robot's hands and feet start: the handbrake on (as the discrete model
     /// starts, parked).
     pub handbrake_on: bool,
+    /// The road's lane width, m, for a driven car (`world.vehicle`): what its sensed lateral
+    /// offset is read against.
+    pub lane_width_m: f64,
 }
 
 impl Default for PhysicsPlantConfig {
@@ -115,6 +118,7 @@ impl Default for PhysicsPlantConfig {
         PhysicsPlantConfig {
             world: WorldConfig::closed_loop(),
             handbrake_on: true,
+            lane_width_m: 3.5,
         }
     }
 }
@@ -158,6 +162,8 @@ pub struct PhysicsFigures {
 pub struct PhysicsPlant {
     world: SeatedWorld,
     geometry: CockpitGeometry,
+    /// The road's lane width, m (see [`PhysicsPlantConfig::lane_width_m`]).
+    lane_width_m: f64,
     limbs: [LimbRecord; 4],
     /// Set once a step went unstable: the world is not stepped again.
     broken: Option<String>,
@@ -247,6 +253,7 @@ impl PhysicsPlant {
         let mut plant = PhysicsPlant {
             world,
             geometry,
+            lane_width_m: config.lane_width_m,
             limbs: std::array::from_fn(|_| LimbRecord {
                 state: LimbState::default(),
                 command: None,
@@ -635,6 +642,7 @@ impl Plant for PhysicsPlant {
         Some(car_reading(
             self.world.vehicle()?,
             self.world.vehicle_spec()?,
+            self.lane_width_m,
         ))
     }
 
@@ -985,8 +993,15 @@ impl crate::trace::TracedPlant for PhysicsPlant {
 pub fn car_reading(
     car: &chauffeur_physics::vehicle::VehicleState,
     spec: &chauffeur_physics::vehicle::VehicleSpec,
+    lane_width_m: f64,
 ) -> chauffeur_interpreter::plant::CarReading {
     chauffeur_interpreter::plant::CarReading {
+        lateral_offset_m: car.y_m,
+        heading_rad: car.yaw_rad,
+        yaw_rate_rad_s: car.angular_velocity_rad_s[2],
+        lane_width_m,
+        steering_ratio: spec.steering_ratio,
+        wheelbase_m: spec.chassis.wheelbase_m,
         speed_mps: car.forward_mps,
         engine_rpm: car.engine_rpm,
         idle_rpm: spec.engine.idle_rpm,

@@ -23,6 +23,7 @@ const BUNDLED: &[&str] = &[
     "parking",
     "emergency_stop",
     "hill_start",
+    "lane_change_fast",
 ];
 
 fn scenarios() -> PathBuf {
@@ -45,6 +46,17 @@ fn scenario(name: &str, seed: u64, road: bool) -> Scenario {
         .reseed(seed, disturbed)
         .unwrap_or_else(|errors| panic!("{name}: {} errors", errors.len()));
     scenario
+}
+
+/// The bundled cockpit and system on the physics plant, calm, with no road (and no command:
+/// the caller gives them).
+fn off_road() -> Scenario {
+    let text = format!(
+        "cockpit = \"{0}/cockpit/compact_car_assisted.toml\"\nsystem = \"{0}/systems/cockpit.toml\"\nplant = \"physics\"\nseed = 1\npolicy = \"first\"\n[[command]]\nname = \"StartOff\"\n",
+        scenarios().display()
+    );
+    chauffeur_harness::scenario::parse_scenario(Path::new("off_road.toml"), &text)
+        .unwrap_or_else(|e| panic!("{}", e[0].1.header(&e[0].0)))
 }
 
 /// Runs a scenario in `timing`; its output and whether it succeeded.
@@ -123,12 +135,9 @@ proptest! {
     fn short_random_valid_streams_run_on_the_physics_plant_with_no_fault(
         draws in prop::collection::vec((any::<u8>(), any::<u8>()), 1..=3),
     ) {
-        // The lane change's files, calm and with no road: a random stream's lane change to a
-        // side with no lane would be the car's fault, not the execution's.
-        let mut scenario = scenario("lane_change", 1, false);
-        scenario
-            .reseed(1, Disturbed::Calm)
-            .unwrap_or_else(|errors| panic!("{} errors", errors.len()));
+        // Calm and with no road: a random stream's lane change to a side with no lane would be
+        // the car's fault, not the execution's.
+        let mut scenario = off_road();
         // Drawn with the scenario's policy (`first`), so every command is accepted in the run.
         let config = StreamConfig {
             policy: DrawPolicy::First,

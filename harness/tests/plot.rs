@@ -83,9 +83,11 @@ fn a_kinematic_trace_gives_every_plot_but_the_joints_and_the_same_bytes_twice() 
             "squeeze.png",
             "pedals.png",
             "lever.png",
+            "car_speed.png",
+            "car_path.png",
             "timeline.png"
         ],
-        "no joint columns on the kinematic plant: no joint plots"
+        "no joint columns on the kinematic plant: no joint plots (its car's, on the road)"
     );
     for path in &written {
         let (size, ink) = inked(&std::fs::read(path).unwrap());

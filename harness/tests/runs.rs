@@ -322,18 +322,9 @@ fn a_command_that_misses_what_it_meant_for_the_car_is_a_fault_naming_the_figure(
     );
     // The run stopped there: the summary follows.
     assert_eq!(lines.len(), 3, "{out}");
-    // On a road of three lanes the same lane change goes left and is judged by its offset:
-    // the grammar's fixed S-curve moves the car well under a lane at this speed.
-    let scenario = road_scenario("kinematic", &["StartOff", "ChangeLaneLeft"], "lanes = 3");
-    let (out, _) = output(&scenario, Timing::Async);
-    let lines = lines_of(&out);
-    let fault = lines[1]["faults"][0].as_str().expect("a fault");
-    assert!(
-        fault.starts_with("car: ChangeLaneLeft ended ")
-            && fault
-                .ends_with("a lane change into lane 2 ends at 3.500 ± 0.5 m, heading within ±2°"),
-        "{fault}"
-    );
+    // A lane change that ends off its lane's centre is a `NotInLane` miss
+    // (harness/src/run/car.rs's tests): with the steering following the car's place on the
+    // road, no bundled stream ends one so.
 }
 
 #[test]
@@ -387,4 +378,92 @@ fn a_hill_start_on_ten_percent_moves_off_without_a_stall_and_parks_held() {
         "{parked}"
     );
     assert!(car.car_distance_m > 0.0, "{car:?}");
+}
+
+/// The lane change of a stream's `command` lines, with the speed the car had when it arrived
+/// (the line before's) and where it ended.
+fn lane_changes(out: &str) -> Vec<(String, f64, f64, f64)> {
+    let lines = lines_of(out);
+    lines
+        .windows(2)
+        .filter(|pair| {
+            pair[1]["command"]
+                .as_str()
+                .is_some_and(|c| c.starts_with("ChangeLane"))
+        })
+        .map(|pair| {
+            let car = &pair[1]["car"];
+            (
+                pair[1]["command"].as_str().unwrap_or_default().to_string(),
+                pair[0]["car"]["speed_mps"].as_f64().unwrap_or(f64::NAN),
+                car["lateral_offset_m"].as_f64().unwrap_or(f64::NAN),
+                car["heading_deg"].as_f64().unwrap_or(f64::NAN),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn lane_changes_at_speeds_nobody_tuned_for_end_centred_in_the_next_lane() {
+    // Streams that reach their lane changes at other speeds than the bundled ones (each
+    // accelerates on through it: the guide reads the speed at every turn), on three lanes so a
+    // second change to the left has somewhere to go. Each lane change is judged by the run
+    // itself (a miss is a fault); here also against the tolerance, with the figures in the
+    // message.
+    let streams: [&[&str]; 4] = [
+        &["StartOff", "ChangeLaneLeft", "ChangeLaneLeft"],
+        &[
+            "StartOff",
+            "Accelerate",
+            "Accelerate",
+            "ChangeLaneLeft",
+            "ChangeLaneRight",
+        ],
+        &[
+            "StartOff",
+            "Accelerate",
+            "ShiftUp",
+            "Accelerate",
+            "Accelerate",
+            "ChangeLaneLeft",
+        ],
+        &[
+            "StartOff",
+            "Accelerate",
+            "Accelerate",
+            "Accelerate",
+            "ShiftUp",
+            "ShiftUp",
+            "ChangeLaneLeft",
+            "ChangeLaneRight",
+        ],
+    ];
+    let mut speeds = Vec::new();
+    for stream in streams {
+        let scenario = road_scenario("kinematic", stream, "lanes = 3");
+        let (out, summary) = output(&scenario, Timing::Async);
+        assert!(summary.success, "{stream:?}:\n{out}");
+        let changes = lane_changes(&out);
+        assert!(!changes.is_empty(), "{out}");
+        let mut lane = 0.0;
+        for (command, speed_mps, offset_m, heading_deg) in changes {
+            lane += if command == "ChangeLaneLeft" {
+                1.0
+            } else {
+                -1.0
+            };
+            let target_m: f64 = 3.5 * lane;
+            assert!(
+                (offset_m - target_m).abs() <= 0.5 && heading_deg.abs() <= 2.0,
+                "{stream:?}: {command} from {speed_mps} m/s ended at {offset_m} m, \
+                 {heading_deg}°"
+            );
+            speeds.push(speed_mps);
+        }
+    }
+    // They span town to main-road speeds.
+    let (slowest, fastest) = speeds
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    assert!(slowest < 9.0 && fastest > 12.0, "{speeds:?}");
 }

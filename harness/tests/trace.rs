@@ -5,6 +5,7 @@
 //! every bundled scenario.
 
 use chauffeur_harness::progress::PlainLines;
+use chauffeur_harness::physics_plant::CAR_COLUMNS;
 use chauffeur_harness::trace::common_signal_columns;
 use chauffeur_harness::{load_scenario, run_with, PolicyKind, RunOptions, Scenario, Trace};
 use chauffeur_interpreter::Timing;
@@ -144,6 +145,8 @@ fn the_three_files_hold_every_command_action_and_control_period() {
     let header: Vec<&str> = rows.next().unwrap().split(',').collect();
     let mut expected_header = vec!["time_s".to_string()];
     expected_header.extend(common_signal_columns());
+    // The car's, on the road.
+    expected_header.extend(CAR_COLUMNS.iter().map(|c| c.to_string()));
     expected_header.push("wheel_reference_deg".into());
     expected_header.push("squeeze_force_n".into());
     assert_eq!(header, expected_header);
@@ -171,9 +174,10 @@ fn the_three_files_hold_every_command_action_and_control_period() {
         assert!(row[header.len() - 1].is_empty(), "row {k}");
         turned = turned.max(measured.abs());
     }
-    // The turns ran for a while, and the wheel went a step of 30° or more.
+    // The turns ran for a while, and the wheel went a step of 15° or more (the lane changes,
+    // guided by the car's place on the road, turn it no further than they need: 22° here).
     assert!(turning > 100, "{turning} rows with a turn running");
-    assert!(turned >= 30.0, "{turned}°");
+    assert!(turned >= 15.0, "{turned}°");
 }
 
 #[test]

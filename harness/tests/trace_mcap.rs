@@ -171,7 +171,8 @@ fn the_kinematic_run_has_every_channel_a_message_per_period_and_its_log() {
         assert_eq!(ns, message.log_time, "{}", message.topic);
     }
 
-    // The kinematic plant's frames: the four limbs' end points and the wheel, from the car.
+    // The kinematic plant's frames: the four limbs' end points and the wheel, from the car,
+    // then the car on the road.
     let tf = &of(&messages, "/tf")[0].json["transforms"];
     let frames: Vec<&str> = tf
         .as_array()
@@ -186,14 +187,20 @@ fn the_kinematic_run_has_every_channel_a_message_per_period_and_its_log() {
             "right_hand",
             "left_foot",
             "right_foot",
-            "steering_wheel"
+            "steering_wheel",
+            "car"
         ]
     );
     assert!(tf
         .as_array()
         .unwrap()
         .iter()
-        .all(|t| t["parent_frame_id"] == "car"));
+        .all(|t| t["parent_frame_id"]
+            == if t["child_frame_id"] == "car" {
+                "road"
+            } else {
+                "car"
+            }));
 
     // The wheel topic carries the signals' angle; the reference only while a turn runs, and
     // then within 2° of the angle on the kinematic plant.

@@ -1029,6 +1029,12 @@ impl PlantLayer for ToyCar {
                 stall_rpm: ToyCar::STALL_RPM,
                 clutch_bite_travel: 0.55,
                 clutch_engaged_travel: 0.25,
+                lateral_offset_m: 0.0,
+                heading_rad: 0.0,
+                yaw_rate_rad_s: 0.0,
+                lane_width_m: 3.5,
+                steering_ratio: 15.0,
+                wheelbase_m: 2.5,
             })
     }
 

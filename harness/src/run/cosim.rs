@@ -182,7 +182,7 @@ fn make_plant(scenario: &Scenario) -> Result<Box<dyn TracedPlant>, RunError> {
             Ok(match scenario.road() {
                 Some(road) => Box::new(chauffeur_interpreter::plant::Layered::new(
                     plant,
-                    crate::kinematic_car::KinematicCar::new(&road.vehicle, scenario.cockpit()),
+                    crate::kinematic_car::KinematicCar::new(road, scenario.cockpit()),
                 )),
                 None => Box::new(plant),
             })
@@ -201,6 +201,11 @@ fn make_plant(scenario: &Scenario) -> Result<Box<dyn TracedPlant>, RunError> {
                     vehicle: scenario.road().map(|road| road.vehicle.clone()),
                     ..WorldConfig::closed_loop()
                 },
+                lane_width_m: scenario
+                    .road()
+                    .map_or(crate::scenario::Road::DEFAULT_LANE_WIDTH_M, |r| {
+                        r.lane_width_m
+                    }),
                 ..PhysicsPlantConfig::default()
             };
             let plant = PhysicsPlant::new(

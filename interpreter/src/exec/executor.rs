@@ -19,7 +19,8 @@
 
 use super::fault::{Fault, FaultKind, FaultSite, Mismatch};
 use super::id::{ActionId, TaskId};
-use super::module::{Module, Status};
+use super::lane::LaneGuide;
+use super::module::{Module, Status, WheelGoal};
 use super::plan::{Plan, PlannedTask};
 use super::turn::Turn;
 use crate::action::{Action, Control, Grip, Limb};
@@ -292,13 +293,15 @@ fn unit_name(plan: &Plan, bindings: &BindingSet, unit: usize) -> String {
 }
 
 /// Compares what `limbs` hold and `controls`' positions with the model: every quantity looked
-/// at, in order (the first that disagrees is the fault).
+/// at, in order (the first that disagrees is the fault). The wheel is expected at the model's
+/// angle plus `wheel_offset_deg` (a lane change steered by the car's place on the road).
 fn compare(
     plant: &dyn Plant,
     model: &CockpitModel,
     limbs: &[Limb],
     controls: &[Control],
     config: &ExecConfig,
+    wheel_offset_deg: f64,
 ) -> Vec<Checked> {
     let mut checks = Vec::with_capacity(limbs.len() + controls.len());
     for &limb in limbs {
@@ -324,7 +327,7 @@ fn compare(
         let (values, agrees) = match control {
             Control::Wheel => {
                 let (expected_deg, measured_deg) = (
-                    model.wheel_angle_deg(),
+                    model.wheel_angle_deg() + wheel_offset_deg,
                     reading.wheel_angle_rad.to_degrees(),
                 );
                 (
@@ -418,6 +421,16 @@ pub struct Executor<'b> {
     report: ExecReport,
     stopped: bool,
     work: StepWork,
+    /// The lane change whose turns the car's place on the road steers, its task, and how much
+    /// longer than their bindings' its turns take.
+    lane_guide: Option<(usize, (LaneGuide, f64))>,
+    /// The running turns a lane guide set, each with how far its goal is from the model's,
+    /// degrees.
+    guided: Vec<(usize, f64)>,
+    /// How far the wheel is meant to be from the model's angle, degrees: the last finished
+    /// turn's guidance (0 once a turn went to the model's angle). The wheel is compared with
+    /// the model's angle plus this.
+    wheel_offset_deg: f64,
 }
 
 impl<'b> Executor<'b> {
@@ -476,6 +489,9 @@ impl<'b> Executor<'b> {
             },
             stopped: false,
             work: StepWork::default(),
+            lane_guide: None,
+            guided: Vec::new(),
+            wheel_offset_deg: 0.0,
         };
         executor.extend_to_plan();
         Ok(executor)
@@ -597,13 +613,21 @@ impl<'b> Executor<'b> {
                         .collect();
                     self.work.modules_started += 1;
                     let unit = &self.plan.units()[u];
-                    let wheel_goal_rad = (unit.control == Control::Wheel).then(|| {
-                        self.plan.ticks()[unit.tick]
+                    let mut wheel_goal = (unit.control == Control::Wheel).then(|| WheelGoal {
+                        angle_rad: self.plan.ticks()[unit.tick]
                             .model_after
                             .wheel_angle_deg()
-                            .to_radians()
+                            .to_radians(),
+                        duration_s: None,
                     });
-                    match Module::start(&bound, plant, &self.grips, wheel_goal_rad) {
+                    if let Some(model) = wheel_goal {
+                        if let Some(guided) = self.lane_goal(u, &*plant, now) {
+                            let offset_rad = guided.angle_rad - model.angle_rad;
+                            self.guided.push((u, offset_rad.to_degrees()));
+                            wheel_goal = Some(guided);
+                        }
+                    }
+                    match Module::start(&bound, plant, &self.grips, wheel_goal) {
                         Ok(module) => {
                             self.states[u] = State::Running {
                                 module: Box::new(module),
@@ -645,9 +669,21 @@ impl<'b> Executor<'b> {
                         self.states[u] = State::Done;
                         self.n_done += 1;
                         finished_any = true;
+                        if self.plan.units()[u].control == Control::Wheel {
+                            let guided = self.guided.iter().position(|&(g, _)| g == u);
+                            self.wheel_offset_deg =
+                                guided.map_or(0.0, |i| self.guided.swap_remove(i).1);
+                        }
                         if compares(&self.plan, &self.states, from, u, &self.config) {
-                            let checks =
-                                check(&self.plan, &self.states, from, u, plant, &self.config);
+                            let checks = check(
+                                &self.plan,
+                                &self.states,
+                                from,
+                                u,
+                                plant,
+                                &self.config,
+                                self.wheel_offset_deg,
+                            );
                             let mismatch =
                                 checks.iter().find(|c| !c.agrees).map(|c| c.values.clone());
                             if let Some(executed) = self.report.executed.last_mut() {
@@ -690,6 +726,76 @@ impl<'b> Executor<'b> {
         }
         let now = plant.time_s();
         self.advance(plant, now)
+    }
+
+    /// Where a lane change's turn `u` starting `now` should take the wheel and in what time,
+    /// on a plant that senses a car ([`LaneGuide`]); `None` (the model's angle, the binding's
+    /// time) for a turn of any other task, without a car, and for the lane change's last
+    /// turn's angle, which ends it straight ahead (it still takes the guided time).
+    fn lane_goal(&mut self, u: usize, plant: &dyn Plant, now: f64) -> Option<WheelGoal> {
+        let task = self.plan.task_of(u);
+        let side = self.plan.lane_change(task)?;
+        let car = plant.car()?;
+        // The task's turns, in order, with their nominal durations (its units are contiguous).
+        let units = self.plan.units();
+        let nominal = |unit: usize| {
+            units[unit]
+                .terminals
+                .iter()
+                .map(|&t| self.bindings.get(t))
+                .filter(|b| matches!(b.action(), Some(Action::Turn { .. })))
+                .map(|b| b.duration_s)
+                .reduce(f64::max)
+        };
+        let same_task = |&unit: &usize| self.plan.task_of(unit) == task;
+        let first = (0..=u).rev().take_while(same_task).last().unwrap_or(u);
+        let turns: Vec<(usize, f64)> = (first..units.len())
+            .take_while(same_task)
+            .filter_map(|unit| nominal(unit).map(|d| (unit, d)))
+            .collect();
+        let &(last, _) = turns.last()?;
+        let duration_s = nominal(u)?;
+        let (guide, stretch) = match self.lane_guide {
+            Some((guided_task, guide)) if guided_task == task => guide,
+            _ => {
+                let planned_s: f64 = turns.iter().map(|(_, d)| d).sum();
+                // As far as the grammar's own S-curve turns the wheel, and no further.
+                let max_wheel_rad = self
+                    .plan
+                    .ticks()
+                    .iter()
+                    .filter(|tick| tick.task == task)
+                    .map(|tick| tick.model_after.wheel_angle_deg().abs())
+                    .fold(0.0, f64::max)
+                    .to_radians();
+                let total_s = LaneGuide::duration_s(&car, planned_s, max_wheel_rad);
+                let stretch = total_s / planned_s.max(1e-9);
+                let last_s = turns.last().map_or(0.0, |(_, d)| d * stretch);
+                // The path ends half-way through the last turn, which takes the wheel back.
+                let guide =
+                    LaneGuide::begin(&car, side, now, total_s - 0.5 * last_s, max_wheel_rad);
+                self.lane_guide = Some((task, (guide, stretch)));
+                (guide, stretch)
+            }
+        };
+        let duration_s = duration_s * stretch;
+        let angle_rad = if last == u {
+            self.plan.ticks()[units[u].tick]
+                .model_after
+                .wheel_angle_deg()
+                .to_radians()
+        } else {
+            let then_last_s = turns
+                .windows(2)
+                .find(|pair| pair[0].0 == u && pair[1].0 == last)
+                .map(|pair| pair[1].1 * stretch);
+            let wheel_rad = plant.controls().wheel_angle_rad;
+            guide.wheel_goal_rad(&car, wheel_rad, now, now + duration_s, then_last_s)
+        };
+        Some(WheelGoal {
+            angle_rad,
+            duration_s: Some(duration_s),
+        })
     }
 
     /// Advances the plant by one control period from `now` and handles its events: a slip
@@ -791,6 +897,7 @@ fn check(
     u: usize,
     plant: &dyn Plant,
     config: &ExecConfig,
+    wheel_offset_deg: f64,
 ) -> Vec<Checked> {
     if !compares(plan, states, from, u, config) {
         return Vec::new();
@@ -798,7 +905,14 @@ fn check(
     let unit = &plan.units()[u];
     let model = &plan.ticks()[unit.tick].model_after;
     match config.timing {
-        Timing::Ticks => compare(plant, model, &Limb::ALL, &Control::ALL, config),
+        Timing::Ticks => compare(
+            plant,
+            model,
+            &Limb::ALL,
+            &Control::ALL,
+            config,
+            wheel_offset_deg,
+        ),
         Timing::Async => {
             let control_settled =
                 plan.units()[from..]
@@ -814,7 +928,14 @@ fn check(
             } else {
                 &[]
             };
-            compare(plant, model, &unit.limbs, controls, config)
+            compare(
+                plant,
+                model,
+                &unit.limbs,
+                controls,
+                config,
+                wheel_offset_deg,
+            )
         }
     }
 }

@@ -18,7 +18,9 @@
 //!
 //! Corrections the grammar never sees: a turn whose hand slips regrabs and resumes ([`turn`]),
 //! a press whose foot loses the pad comes back onto it and presses on ([`press`]); a slip
-//! anywhere else is a fault. Not here: anything of physics.
+//! anywhere else is a fault. On a plant that senses a car, a clutch let up follows the
+//! engine ([`press`]) and a lane change's turns follow the car's place on the road
+//! ([`lane`]). Not here: anything of physics.
 
 pub mod event;
 pub mod executor;
@@ -27,6 +29,7 @@ pub mod grab;
 pub mod handbrake;
 pub mod hold;
 pub mod id;
+pub mod lane;
 pub mod lever;
 pub mod module;
 pub mod plan;

@@ -86,17 +86,28 @@ pub enum Module {
     Event(Event),
 }
 
+/// Where a turn takes the wheel, when the executor knows: the model's angle after it, or a
+/// lane change's guided one ([`super::lane`]) with the time that turn is given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WheelGoal {
+    /// The wheel's angle at the turn's end, rad.
+    pub angle_rad: f64,
+    /// The turn's nominal duration in place of its binding's, s (a guided lane change
+    /// stretched to what the car's speed needs).
+    pub duration_s: Option<f64>,
+}
+
 impl Module {
     /// Starts the action of `bindings` (one binding, or every member of a synchronized group,
     /// all on one control) from the plant's sensed state.
     /// `grips` are every bound grab (limb, control, point): where a turn may regrab the rim
-    /// and a press regain its pad. `wheel_goal_rad`, if known, is where the model leaves the
-    /// wheel after a turn (its arc is then taken to there, not from the sensed angle).
+    /// and a press regain its pad. `wheel_goal`, if known, is where a turn takes the wheel
+    /// (its arc is then taken to there, not from the sensed angle).
     pub fn start(
         bindings: &[&Binding],
         plant: &mut dyn Plant,
         grips: &[(Limb, Control, Grip)],
-        wheel_goal_rad: Option<f64>,
+        wheel_goal: Option<WheelGoal>,
     ) -> Result<Module, FaultKind> {
         let Some(first) = bindings.first() else {
             return Ok(Module::Event(Event));
@@ -124,8 +135,8 @@ impl Module {
                     plant,
                     &hands,
                     arc_deg.to_radians(),
-                    wheel_goal_rad,
-                    nominal_s,
+                    wheel_goal.map(|g| g.angle_rad),
+                    wheel_goal.and_then(|g| g.duration_s).unwrap_or(nominal_s),
                     &wheel_grips,
                 )?)
             }

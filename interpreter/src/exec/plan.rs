@@ -144,6 +144,8 @@ pub struct Plan {
     /// The model after the last task.
     model: CockpitModel,
     n_tasks: usize,
+    /// Each task's lane change, if it is one (its intent).
+    lane_changes: Vec<Option<crate::task::Side>>,
 }
 
 impl Plan {
@@ -165,6 +167,7 @@ impl Plan {
             violations: Vec::new(),
             model,
             n_tasks: 0,
+            lane_changes: Vec::new(),
         }
     }
 
@@ -178,6 +181,11 @@ impl Plan {
         let first_unit = self.units.len();
         let task_index = self.n_tasks;
         self.n_tasks += 1;
+        self.lane_changes.push(
+            task.command
+                .as_deref()
+                .and_then(|command| bindings.task(command).lane_change),
+        );
         let terminals: Vec<SystemTerminal> = task.emitted.iter().map(|e| e.terminal).collect();
         // The schedule keeps the emission order, tick after tick, and a terminal appears at
         // most once in a tick: each tick's terminals are the next stretch of `emitted`.
@@ -232,6 +240,11 @@ impl Plan {
         );
         self.violations.extend(violations);
         first_unit..self.units.len()
+    }
+
+    /// The side a task changes lane to, if it is a lane change.
+    pub fn lane_change(&self, task: usize) -> Option<crate::task::Side> {
+        self.lane_changes.get(task).copied().flatten()
     }
 
     /// The task a unit belongs to.

@@ -134,6 +134,22 @@ pub struct CarReading {
     pub clutch_bite_travel: f64,
     /// See `clutch_bite_travel`.
     pub clutch_engaged_travel: f64,
+    /// Where the car is across its road: the offset of its centre from the right lane's centre,
+    /// m (positive to the left), as a driver sees it against the lane lines.
+    pub lateral_offset_m: f64,
+    /// Its heading to the road, rad (positive to the left).
+    pub heading_rad: f64,
+    /// Its yaw rate, rad/s (positive to the left): with the speed, the lateral acceleration
+    /// it has now (the steering's effect lags the wheel by the tyres' build-up).
+    pub yaw_rate_rad_s: f64,
+    /// The road's lane width, m (lane centres lie at whole multiples of it from the right
+    /// lane's).
+    pub lane_width_m: f64,
+    /// The steering wheel's angle per road-wheel angle, and the wheelbase, m: how the wheel
+    /// turns the car (a driver's feel for the car's steering).
+    pub steering_ratio: f64,
+    /// See `steering_ratio`.
+    pub wheelbase_m: f64,
 }
 
 /// A reference in a control's own space, for the limb that holds it.
