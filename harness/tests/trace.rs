@@ -4,8 +4,8 @@
 //! before anything runs. And the controller cycle's work counts stay within their bounds on
 //! every bundled scenario.
 
-use chauffeur_harness::progress::PlainLines;
 use chauffeur_harness::physics_plant::CAR_COLUMNS;
+use chauffeur_harness::progress::PlainLines;
 use chauffeur_harness::trace::common_signal_columns;
 use chauffeur_harness::{load_scenario, run_with, PolicyKind, RunOptions, Scenario, Trace};
 use chauffeur_interpreter::Timing;

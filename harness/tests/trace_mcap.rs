@@ -191,16 +191,12 @@ fn the_kinematic_run_has_every_channel_a_message_per_period_and_its_log() {
             "car"
         ]
     );
-    assert!(tf
-        .as_array()
-        .unwrap()
-        .iter()
-        .all(|t| t["parent_frame_id"]
-            == if t["child_frame_id"] == "car" {
-                "road"
-            } else {
-                "car"
-            }));
+    assert!(tf.as_array().unwrap().iter().all(|t| t["parent_frame_id"]
+        == if t["child_frame_id"] == "car" {
+            "road"
+        } else {
+            "car"
+        }));
 
     // The wheel topic carries the signals' angle; the reference only while a turn runs, and
     // then within 2° of the angle on the kinematic plant.
