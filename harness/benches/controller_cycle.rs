@@ -18,10 +18,11 @@ use std::time::{Duration, Instant};
 fn lane_change() -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/runs/lane_change.toml");
     match load_scenario(&path) {
-        // The controller on the kinematic plant (the scenario's own is the physics plant).
+        // The controller on the kinematic plant (the scenario's own is the physics plant),
+        // without the car: the controller's own cost.
         Ok(mut scenario) => {
             scenario.plant = chauffeur_harness::PlantKind::Kinematic;
-            scenario
+            scenario.without_road()
         }
         Err(errors) => panic!(
             "{}",

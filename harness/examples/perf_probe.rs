@@ -10,12 +10,13 @@
 //!   the rim, every body kept awake (as under a disturbance), after 200 steps to settle
 //!   (`PROBE_STEPS=20000` makes a run long enough for `perf record`);
 //! - `perf_probe cycle`: the controller cycle — lane_change's whole controller (reactions,
-//!   scheduling, the executor and every execution module) on the kinematic plant, the
-//!   `controller_cycle` benchmark's workload, once (the scenario loaded beforehand);
+//!   scheduling, the executor and every execution module) on the kinematic plant, without its
+//!   car, the `controller_cycle` benchmark's workload, once (the scenario loaded beforehand);
 //! - `perf_probe scenario`: one short scenario end to end — `scenarios/runs/start_off.toml`
 //!   read and checked from its files (cockpit, system and its grammars, bindings) and run on
-//!   the kinematic plant, with its car on the road (`[road]`): the car's 2 ms steps, five a
-//!   control period, are most of its instructions (768 M against 91 M without the car).
+//!   the kinematic plant, with its car on the road (`[road]`, class A): the car's 2 ms steps,
+//!   five a control period, and the road's heightfields are most of its instructions (1,001 M
+//!   against 91 M without the car; 768 M of them on a smooth road).
 
 #[path = "../../grammar/benches/common.rs"]
 mod common;
@@ -129,7 +130,8 @@ fn measured_scenario(path: &Path) -> Result<bool, String> {
 
 fn closed_loop(mode: &str) -> Result<(), String> {
     let success = match mode {
-        "cycle" => measured_cycle(&load(&scenario_path("lane_change.toml"))?),
+        // The controller alone: without its car, whose steps would be most of the count.
+        "cycle" => measured_cycle(&load(&scenario_path("lane_change.toml"))?.without_road()),
         _ => measured_scenario(&scenario_path("start_off.toml"))?,
     };
     if !success {

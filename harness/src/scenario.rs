@@ -35,7 +35,7 @@ use chauffeur_physics::disturbance::{
     parse_disturbance, read_disturbance_text, Disturbance, DisturbanceError,
 };
 use chauffeur_physics::robot::{load_kinematics, Kinematics};
-use chauffeur_physics::vehicle::VehicleSetup;
+use chauffeur_physics::vehicle::{RoadClass, RoadFeature, RoadSurface, VehicleSetup};
 use serde::Deserialize;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -291,9 +291,16 @@ impl Scenario {
         self.seed
     }
 
-    /// The disturbance, if any, drawn with [`Scenario::seed`].
+    /// The road the car drives, if the scenario simulates the car (a `[road]` table).
     pub fn road(&self) -> Option<&Road> {
         self.road.as_ref()
+    }
+
+    /// The same scenario with no car simulated: the controller alone, for a workload that
+    /// measures it (the perf gate's cycle, the controller-cycle benchmark).
+    pub fn without_road(mut self) -> Scenario {
+        self.road = None;
+        self
     }
 
     /// The disturbance, drawn with the scenario's seed, if the scenario names one.
@@ -319,6 +326,10 @@ impl Scenario {
         };
         self.disturbance = disturbance;
         self.seed = seed;
+        // The road's roughness is drawn with the run's seed too.
+        if let Some(road) = &mut self.road {
+            road.vehicle.surface.seed = seed;
+        }
         Ok(())
     }
 
@@ -366,6 +377,21 @@ struct RawRoad {
     slope_percent: Option<Spanned<f64>>,
     initial_speed_mps: Option<Spanned<f64>>,
     initial_gear: Option<Spanned<String>>,
+    class: Option<Spanned<String>>,
+    #[serde(default)]
+    feature: Vec<Spanned<RawFeature>>,
+}
+
+/// A `[[road.feature]]` table: a pothole or a bump on the road.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFeature {
+    kind: Spanned<String>,
+    at_m: Spanned<f64>,
+    length_m: Spanned<f64>,
+    size_m: Spanned<f64>,
+    lane: Option<Spanned<toml::Value>>,
+    across: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -474,7 +500,12 @@ pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioError
         None => None,
     };
     let commands = read_commands(&file, inline, raw.stream.as_ref(), base, &system)?;
-    let road = raw.road.as_ref().map(read_road).transpose().map_err(here)?;
+    let road = raw
+        .road
+        .as_ref()
+        .map(|r| read_road(r, seed))
+        .transpose()
+        .map_err(here)?;
     let mut inputs = vec![path.to_path_buf(), cockpit_path.clone()];
     inputs.extend(robot.as_ref().map(|r| r.urdf.clone()));
     inputs.push(system_path.clone());
@@ -728,8 +759,8 @@ impl Road {
     pub const DEFAULT_LANE_WIDTH_M: f64 = 3.5;
 }
 
-/// The `[road]` table, each field checked where it is read.
-fn read_road(raw: &Spanned<RawRoad>) -> Result<Road, Diagnostic> {
+/// The `[road]` table, each field checked where it is read; `seed` draws its roughness.
+fn read_road(raw: &Spanned<RawRoad>, seed: u64) -> Result<Road, Diagnostic> {
     let road = raw.get_ref();
     let lanes = match &road.lanes {
         None => Road::DEFAULT_LANES,
@@ -795,10 +826,27 @@ fn read_road(raw: &Spanned<RawRoad>) -> Result<Road, Diagnostic> {
             _ => return Err(unknown_word("initial_gear", word, "`N`, `1` to `5` or `R`")),
         },
     };
+    let class = match &road.class {
+        None => Some(RoadClass::A),
+        Some(word) if word.get_ref() == "smooth" => None,
+        Some(word) => Some(RoadClass::from_letter(word.get_ref()).ok_or_else(|| {
+            unknown_word("class", word, "an ISO 8608 class `A` to `E`, or `smooth`")
+        })?),
+    };
+    let features = road
+        .feature
+        .iter()
+        .map(|f| read_feature(f, lanes, lane_width_m))
+        .collect::<Result<Vec<_>, _>>()?;
     let vehicle = VehicleSetup {
         initial_speed_mps,
         slope_percent,
         initial_gear,
+        surface: RoadSurface {
+            class,
+            seed,
+            features,
+        },
         ..VehicleSetup::compact_car_at_rest()
     };
     if let Some(why) = vehicle.engine_cannot_follow() {
@@ -814,6 +862,70 @@ fn read_road(raw: &Spanned<RawRoad>) -> Result<Road, Diagnostic> {
         lanes,
         lane_width_m,
         vehicle,
+    })
+}
+
+/// A `[[road.feature]]` table on a road of `lanes` lanes `lane_width_m` wide, each field
+/// checked where it is read.
+fn read_feature(
+    raw: &Spanned<RawFeature>,
+    lanes: u32,
+    lane_width_m: f64,
+) -> Result<RoadFeature, Diagnostic> {
+    let f = raw.get_ref();
+    let sign = match f.kind.get_ref().as_str() {
+        "pothole" => -1.0,
+        "bump" => 1.0,
+        _ => return Err(unknown_word("feature.kind", &f.kind, "`pothole` or `bump`")),
+    };
+    let number = |field: &str, value: &Spanned<f64>, lo: f64, hi: f64, example: &str| {
+        read_number(
+            field,
+            value,
+            |x| (lo..=hi).contains(&x),
+            &format!("m from {lo} to {hi}"),
+            example,
+        )
+    };
+    let at_m = number("feature.at_m", &f.at_m, 0.0, 10_000.0, "30.0")?;
+    let length_m = number("feature.length_m", &f.length_m, 0.1, 10.0, "0.6")?;
+    let size_m = number("feature.size_m", &f.size_m, 0.005, 0.3, "0.05")?;
+    let lane = match &f.lane {
+        None => 1,
+        Some(value) => match value.get_ref() {
+            toml::Value::Integer(n) if (1..=i64::from(lanes)).contains(n) => *n as u32,
+            other => {
+                return Err(error(
+                    Code::ScenarioOutOfRange,
+                    span(value),
+                    format!("`feature.lane` is {other}, expected a lane of the road, 1 to {lanes}"),
+                    "lanes count from 1, the rightmost",
+                ))
+            }
+        },
+    };
+    // The lane's centre, and which half of it: the right wheels' track, the left's, or both.
+    let centre = f64::from(lane - 1) * lane_width_m;
+    let half = lane_width_m / 2.0;
+    let (from_offset_m, to_offset_m) = match f.across.as_ref().map(|a| a.get_ref().as_str()) {
+        None | Some("both") => (centre - half, centre + half),
+        Some("right") => (centre - half, centre),
+        Some("left") => (centre, centre + half),
+        Some(_) => {
+            let word = f.across.as_ref().unwrap_or(&f.kind);
+            return Err(unknown_word(
+                "feature.across",
+                word,
+                "`right`, `left` or `both`",
+            ));
+        }
+    };
+    Ok(RoadFeature {
+        at_m,
+        length_m,
+        height_m: sign * size_m,
+        from_offset_m,
+        to_offset_m,
     })
 }
 

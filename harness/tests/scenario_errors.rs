@@ -496,3 +496,134 @@ fn a_road_table_is_read_with_its_defaults_and_each_field_checked() {
         "{said}"
     );
 }
+
+#[test]
+fn a_roads_surface_is_read_with_its_class_and_features_each_field_checked() {
+    use chauffeur_physics::vehicle::{RoadClass, RoadFeature};
+    let road = |body: &str| {
+        format!(
+            "{}[road]\n{body}\n",
+            with_line(&base(), "seed = 1", "seed = 4")
+        )
+    };
+    let surface = |body: &str| {
+        parse_scenario(Path::new("s.toml"), &road(body))
+            .unwrap_or_else(|e| panic!("{body}: {}", e[0].1.header(&e[0].0)))
+            .road()
+            .expect("a road")
+            .vehicle
+            .surface
+            .clone()
+    };
+    // Class A unless said, drawn with the scenario's seed; `smooth` is the plane.
+    let default = surface("");
+    assert_eq!((default.class, default.seed), (Some(RoadClass::A), 4));
+    assert!(default.features.is_empty());
+    assert_eq!(surface("class = \"D\"").class, Some(RoadClass::D));
+    assert!(surface("class = \"smooth\"").is_smooth());
+    // A pothole in the left lane's right wheel track; a bump across the right lane.
+    let given = surface(
+        "lanes = 2\n[[road.feature]]\nkind = \"pothole\"\nat_m = 30.0\nlength_m = 0.6\nsize_m = 0.05\nlane = 2\nacross = \"right\"\n[[road.feature]]\nkind = \"bump\"\nat_m = 80.0\nlength_m = 2.0\nsize_m = 0.08\n",
+    );
+    assert_eq!(
+        given.features,
+        [
+            RoadFeature {
+                at_m: 30.0,
+                length_m: 0.6,
+                height_m: -0.05,
+                from_offset_m: 1.75,
+                to_offset_m: 3.5,
+            },
+            RoadFeature {
+                at_m: 80.0,
+                length_m: 2.0,
+                height_m: 0.08,
+                from_offset_m: -1.75,
+                to_offset_m: 1.75,
+            },
+        ]
+    );
+    // A reseed draws the road again with the new seed.
+    let reseeded = parse_scenario(Path::new("s.toml"), &road(""))
+        .unwrap()
+        .with_seed(9)
+        .unwrap();
+    assert_eq!(reseeded.road().unwrap().vehicle.surface.seed, 9);
+    // Each bad field at its line and column, with the accepted range or words.
+    let feature = |fields: &str| {
+        format!("[[road.feature]]\nkind = \"pothole\"\nat_m = 30.0\nlength_m = 0.6\nsize_m = 0.05\n{fields}")
+    };
+    let first = base().lines().count() + 2;
+    for (body, line, col, message) in [
+        (
+            "class = \"F\"".to_string(),
+            first,
+            9,
+            "`class` is \"F\", expected an ISO 8608 class `A` to `E`, or `smooth` [H003]",
+        ),
+        (
+            "class = 3".to_string(),
+            first,
+            9,
+            "`road.class` is an integer, expected a string [H001]",
+        ),
+        (
+            feature("").replace("\"pothole\"", "\"crater\""),
+            first + 1,
+            8,
+            "`feature.kind` is \"crater\", expected `pothole` or `bump` [H003]",
+        ),
+        (
+            feature("").replace("at_m = 30.0", "at_m = nan"),
+            first + 2,
+            8,
+            "`feature.at_m` is NaN, expected m from 0 to 10000 [H002]",
+        ),
+        (
+            feature("").replace("at_m = 30.0", "at_m = -1e300"),
+            first + 2,
+            8,
+            "`feature.at_m` is -1e300, expected m from 0 to 10000 [H002]",
+        ),
+        (
+            feature("").replace("length_m = 0.6", "length_m = 0.0"),
+            first + 3,
+            12,
+            "`feature.length_m` is 0, expected m from 0.1 to 10 [H002]",
+        ),
+        (
+            feature("").replace("size_m = 0.05", "size_m = inf"),
+            first + 4,
+            10,
+            "`feature.size_m` is inf, expected m from 0.005 to 0.3 [H002]",
+        ),
+        (
+            feature("lane = 3"),
+            first + 5,
+            8,
+            "`feature.lane` is 3, expected a lane of the road, 1 to 2 [H002]",
+        ),
+        (
+            feature("across = \"middle\""),
+            first + 5,
+            10,
+            "`feature.across` is \"middle\", expected `right`, `left` or `both` [H003]",
+        ),
+        (
+            feature("depth_m = 0.05"),
+            first + 5,
+            1,
+            "unknown field `depth_m`",
+        ),
+    ] {
+        let said = header(&road(&body));
+        assert!(
+            said.starts_with(&format!("s.toml:{line}:{col}: error: ")) && said.contains(message),
+            "{body}: {said}"
+        );
+    }
+    // A feature without its size is refused naming the field.
+    let said = header(&road(&feature("").replace("size_m = 0.05\n", "")));
+    assert!(said.contains("missing field `size_m`"), "{said}");
+}

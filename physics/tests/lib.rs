@@ -24,6 +24,7 @@ mod rapier_loading;
 mod robot_world;
 mod stalk_and_handbrake;
 mod vehicle;
+mod vehicle_road;
 mod wheel;
 mod wheel_turn;
 mod world_errors;

@@ -11,11 +11,13 @@
 //! road, and the car's position stays a distance along it).
 
 mod powertrain;
+mod road;
 mod spec;
 mod tyre;
 
 pub use crate::cockpit::Gear;
 pub use powertrain::Engine;
+pub use road::{RoadClass, RoadFeature, RoadSurface};
 pub use spec::{
     BrakeSpec, ChassisSpec, ClutchSpec, EngineSpec, GearboxSpec, TyreSpec, VehicleSpec,
 };
@@ -50,6 +52,8 @@ pub struct VehicleSetup {
     pub initial_speed_mps: f64,
     /// The gear the engine turns with at a moving start (its speed follows the wheels').
     pub initial_gear: Gear,
+    /// The road's surface: its roughness and features.
+    pub surface: RoadSurface,
 }
 
 impl VehicleSetup {
@@ -68,6 +72,7 @@ impl VehicleSetup {
             slope_percent: 0.0,
             initial_speed_mps: 0.0,
             initial_gear: Gear::Neutral,
+            surface: RoadSurface::default(),
         }
     }
 
@@ -127,7 +132,8 @@ impl VehicleSetup {
     /// The car as set up, stepping `dt` at a time. The caller has checked
     /// [`VehicleSetup::out_of_range`].
     pub fn build(&self, dt: f64) -> Vehicle {
-        let mut vehicle = Vehicle::new(self.spec.clone(), self.slope_percent, dt);
+        let mut vehicle =
+            Vehicle::on_road(self.spec.clone(), self.slope_percent, &self.surface, dt);
         if self.initial_speed_mps != 0.0 {
             vehicle.set_rolling(self.initial_speed_mps, self.initial_gear);
         }
@@ -268,6 +274,8 @@ pub struct Vehicle {
     last_velocity: Vector,
     last_angular_velocity: Vector,
     state: VehicleState,
+    /// A rough road's heightfields, laid around the car as it goes (`None`: the plane).
+    road: Option<road::RoadTiles>,
 }
 
 /// The road's length modelled, m: a straight road from x = −100 m.
@@ -277,20 +285,44 @@ const ROAD_LENGTH_M: f32 = 20_000.0;
 const ROAD_HALF_WIDTH_M: f32 = 1_000.0;
 
 impl Vehicle {
-    /// The car at rest on a road of `slope_percent` (uphill ahead positive), its engine idling,
-    /// stepping `dt` seconds at a time.
+    /// The car at rest on a smooth road of `slope_percent` (uphill ahead positive), its
+    /// engine idling, stepping `dt` seconds at a time.
     pub fn new(spec: VehicleSpec, slope_percent: f64, dt: f64) -> Vehicle {
+        Vehicle::on_road(spec, slope_percent, &RoadSurface::default(), dt)
+    }
+
+    /// The car at rest on a road of `slope_percent` with `surface`. A slope that is not
+    /// finite counts as level and one past ±100 % as ±100 % (45°): the checked
+    /// [`VehicleSetup`] never gives one, and Rapier never sees one.
+    pub fn on_road(
+        spec: VehicleSpec,
+        slope_percent: f64,
+        surface: &RoadSurface,
+        dt: f64,
+    ) -> Vehicle {
         let mut world = PhysicsWorld::new();
-        let angle = (slope_percent / 100.0).atan();
+        let slope = if slope_percent.is_finite() {
+            slope_percent.clamp(-100.0, 100.0)
+        } else {
+            0.0
+        };
+        let angle = (slope / 100.0).atan();
         world.gravity = Vector::new((-G * angle.sin()) as Real, 0.0, (-G * angle.cos()) as Real);
         world.integration_parameters.dt = dt as Real;
-        let half = ROAD_LENGTH_M / 2.0;
-        world.insert_collider(
-            ColliderBuilder::cuboid(half, ROAD_HALF_WIDTH_M, 1.0)
-                .translation(Vector::new(half - 100.0, 0.0, -1.0))
-                .build(),
-            None,
-        );
+        let road = if surface.is_smooth() {
+            let half = ROAD_LENGTH_M / 2.0;
+            world.insert_collider(
+                ColliderBuilder::cuboid(half, ROAD_HALF_WIDTH_M, 1.0)
+                    .translation(Vector::new(half - 100.0, 0.0, -1.0))
+                    .build(),
+                None,
+            );
+            None
+        } else {
+            let mut tiles = road::RoadTiles::new(surface);
+            tiles.follow(&mut world, 0.0);
+            Some(tiles)
+        };
         let c = &spec.chassis;
         let t = &spec.tyre;
         let a = c.cg_behind_front_axle_m;
@@ -382,6 +414,7 @@ impl Vehicle {
                 wheel_speed_rad_s: [0.0; 4],
                 steering_torque_nm: 0.0,
             },
+            road,
         };
         vehicle.state = vehicle.measure(false, 0.0);
         vehicle
@@ -437,6 +470,12 @@ impl Vehicle {
                 body.center_of_mass(),
             )
         };
+        if let Some(road) = &mut self.road {
+            // New tiles go into the broad phase before a ray is cast at them.
+            if road.follow(&mut self.world, pose.translation.x as f64) {
+                self.world.detect_collisions(&(), &());
+            }
+        }
         let up = pose.rotation * Vector::Z;
         let mut forces: [(Vector, Vector); 4] = [(Vector::ZERO, Vector::ZERO); 4];
         let mut aligning = 0.0;
@@ -447,12 +486,7 @@ impl Vehicle {
             let origin = pose.transform_point(wheel.hard_point);
             let reach = wheel.rest_length_m + self.spec.tyre.radius_m;
             let ray = Ray::new(origin, -up);
-            let hit = self.world.cast_ray_and_get_normal(
-                &ray,
-                reach as Real,
-                true,
-                QueryFilter::default(),
-            );
+            let hit = road::cast(&self.world, &ray, reach as Real);
             let Some((_, hit)) = hit else {
                 wheel.compression_m = 0.0;
                 continue;
