@@ -269,7 +269,13 @@ fn a_driven_cars_trace_gets_its_speed_and_its_path_drawn() {
         Some(&mut trace),
     )
     .unwrap_or_else(|_| panic!("the run starts"));
-    let files = plots(&read_trace(&dir).unwrap(), None).unwrap();
+    // The road's lanes are in the trace, and the path is drawn between their lines: the road's
+    // edges black, the line between the lanes grey.
+    let data = read_trace(&dir).unwrap();
+    let road = data.road.expect("road.json");
+    assert_eq!((road.lanes, road.lane_width_m), (2, 3.5));
+    assert_eq!(road.lines_m(), [-1.75, 1.75, 5.25]);
+    let files = plots(&data, None).unwrap();
     for name in ["car_speed.png", "car_path.png"] {
         let file = files
             .iter()
@@ -278,5 +284,39 @@ fn a_driven_cars_trace_gets_its_speed_and_its_path_drawn() {
         let (size, ink) = inked(&file.bytes);
         assert!(ink > 2_000, "{name}: {ink} pixels inked of {size:?}");
     }
+    let path = files.iter().find(|f| f.name == "car_path.png").unwrap();
+    let (_, pixels) = decoded(&path.bytes);
+    let black = pixels.iter().filter(|p| **p == [0, 0, 0]).count();
+    let grey = pixels.iter().filter(|p| **p == [120, 120, 120]).count();
+    assert!(
+        black > 2 * 2 * 800 && grey > 2 * 800,
+        "{black} black, {grey} grey"
+    );
+    // A bad road record is refused naming the file and the figure; a missing one is no road.
+    for (text, said) in [
+        (
+            "{\"lanes\":9,\"lane_width_m\":3.5}",
+            "`lanes` is 9, expected 1 to 4",
+        ),
+        (
+            "{\"lanes\":2,\"lane_width_m\":1e300}",
+            "`lane_width_m` is 1e300, expected 2.5 to 4.5 m",
+        ),
+        ("{\"lanes\":2}", "missing field `lane_width_m`"),
+        ("\"road\"", "not a road record"),
+    ] {
+        std::fs::write(dir.join("road.json"), text).unwrap();
+        let error = read_trace(&dir).expect_err(text).to_string();
+        assert!(
+            error.contains("road.json") && error.contains(said),
+            "{text}: {error}"
+        );
+    }
+    std::fs::remove_file(dir.join("road.json")).unwrap();
+    assert!(read_trace(&dir).unwrap().road.is_none());
+    // A new trace in the folder does not keep an earlier run's road.
+    std::fs::write(dir.join("road.json"), "{\"lanes\":2,\"lane_width_m\":3.5}").unwrap();
+    drop(Trace::create(&dir).expect("the trace folder again"));
+    assert!(!dir.join("road.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -179,9 +179,13 @@ pub fn path(
     labels: Labels<'_>,
     points: &[(f64, f64)],
     min_span: f64,
+    guides: &[f64],
 ) -> DrawResult<()> {
     let (x0, x1) = range(points.iter().map(|p| p.0), min_span);
-    let (y0, y1) = range(points.iter().map(|p| p.1), min_span);
+    let (y0, y1) = range(
+        points.iter().map(|p| p.1).chain(guides.iter().copied()),
+        min_span,
+    );
     let mut chart = ChartBuilder::on(area)
         .caption(labels.title, ("sans-serif", 22))
         .margin(12)
@@ -194,6 +198,17 @@ pub fn path(
         .y_desc(labels.y)
         .label_style(("sans-serif", 14))
         .draw()?;
+    // The guides (lane lines) across the whole width under the path: the outer two black,
+    // those between grey, each two pixels (a horizontal line has no steep piece to drop).
+    for (k, &y) in guides.iter().enumerate() {
+        let outer = k == 0 || k + 1 == guides.len();
+        let color = if outer {
+            BLACK
+        } else {
+            RGBColor(120, 120, 120)
+        };
+        chart.draw_series(LineSeries::new([(x0, y), (x1, y)], color.stroke_width(2)))?;
+    }
     // Consecutive equal points dropped: a held lever repeats its point for seconds, and
     // plotters' wide lines come out wrong on zero-length pieces.
     let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len());

@@ -156,7 +156,8 @@ pub fn plots(data: &TraceData, limits: Option<&JointLimits>) -> Result<Vec<PlotF
     add("lever.png", lever_png(&columns))?;
     if signals.column("car_speed_mps").is_some() {
         add("car_speed.png", car_speed_png(&columns))?;
-        add("car_path.png", car_path_png(&columns))?;
+        let lines = data.road.map(|road| road.lines_m()).unwrap_or_default();
+        add("car_path.png", car_path_png(&columns, &lines))?;
     }
     let timeline = Timeline::of(data);
     let height = 140 + 70 * timeline.rows.len() as u32;
@@ -326,8 +327,10 @@ fn car_speed_png(columns: &Columns<'_>) -> DrawResult<Vec<u8>> {
     })
 }
 
-/// `car_path.png` (a driven car's trace only): the car's path on the road, seen from above.
-fn car_path_png(columns: &Columns<'_>) -> DrawResult<Vec<u8>> {
+/// `car_path.png` (a driven car's trace only): the car's path on the road, seen from above,
+/// between its lane lines (`lines`, offsets from the right lane's centre; none from a trace
+/// without `road.json`).
+fn car_path_png(columns: &Columns<'_>, lines: &[f64]) -> DrawResult<Vec<u8>> {
     let path: Vec<(f64, f64)> = columns
         .get("car_x_m")
         .into_iter()
@@ -337,12 +340,13 @@ fn car_path_png(columns: &Columns<'_>) -> DrawResult<Vec<u8>> {
         charts::path(
             area,
             Labels {
-                title: "the car's path on the road, from above",
+                title: "the car's path on the road between its lane lines, from above",
                 x: "along the road from the start (m)",
-                y: "to the left of the start (m)",
+                y: "to the left of the right lane's centre (m)",
             },
             &path,
             3.5,
+            lines,
         )
     })
 }
@@ -364,6 +368,7 @@ fn lever_png(columns: &Columns<'_>) -> DrawResult<Vec<u8>> {
             },
             &lever,
             2.0,
+            &[],
         )
     })
 }

@@ -113,6 +113,56 @@ pub struct TraceData {
     pub actions: Vec<Action>,
     /// The faults of `commands.jsonl`'s lines, and of actions that name one.
     pub faults: Vec<Fault>,
+    /// `road.json`, for a run on the road.
+    pub road: Option<Road>,
+}
+
+/// `road.json`: the road's lanes (written by a run with a `[road]`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Road {
+    /// How many lanes, 1 to 4; the car starts centred in the rightmost.
+    pub lanes: u32,
+    /// Each lane's width, m, 2.5 to 4.5.
+    pub lane_width_m: f64,
+}
+
+impl Road {
+    /// The lane lines' offsets from the right lane's centre, m: the road's right edge first.
+    pub fn lines_m(&self) -> Vec<f64> {
+        (0..=self.lanes)
+            .map(|k| (f64::from(k) - 0.5) * self.lane_width_m)
+            .collect()
+    }
+}
+
+/// Reads `road.json` if the trace has one, its figures within a scenario's ranges.
+fn read_road(dir: &Path) -> Result<Option<Road>, PlotError> {
+    let path = dir.join("road.json");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = read(&path)?;
+    let road: Road = serde_json::from_str(&text).map_err(|e| {
+        PlotError::at(
+            &path,
+            e.line(),
+            Some(e.column()),
+            format!("not a road record: {e}"),
+        )
+    })?;
+    if !(1..=4).contains(&road.lanes) {
+        let what = format!("`lanes` is {}, expected 1 to 4", road.lanes);
+        return Err(PlotError::at(&path, 1, None, what));
+    }
+    if !(2.5..=4.5).contains(&road.lane_width_m) {
+        let what = format!(
+            "`lane_width_m` is {:?}, expected 2.5 to 4.5 m",
+            road.lane_width_m
+        );
+        return Err(PlotError::at(&path, 1, None, what));
+    }
+    Ok(Some(road))
 }
 
 /// The columns every trace has and the plots need.
@@ -172,6 +222,7 @@ pub fn read_trace(dir: &Path) -> Result<TraceData, PlotError> {
         signals,
         actions,
         faults,
+        road: read_road(dir)?,
     })
 }
 

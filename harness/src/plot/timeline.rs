@@ -233,6 +233,7 @@ mod test {
                 time_s: 2.5,
                 what: "at 2.500 s, brake.BP: stuck".into(),
             }],
+            road: None,
         };
         let timeline = Timeline::of(&data);
         let names: Vec<&str> = timeline.rows.iter().map(|(n, _)| n.as_str()).collect();

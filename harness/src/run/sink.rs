@@ -241,6 +241,12 @@ impl<'a> TraceSink<'a> {
 
 impl Sink for TraceSink<'_> {
     fn begin(&mut self, run: &Run<'_>) -> io::Result<()> {
+        if let Some(road) = run.scenario().road() {
+            self.trace.road(&crate::trace::RoadRecord {
+                lanes: road.lanes,
+                lane_width_m: road.lane_width_m,
+            })?;
+        }
         let mut columns = run.plant().signal_columns();
         columns.extend(EXECUTOR_SIGNAL_COLUMNS.map(String::from));
         self.trace.signal_header(&columns)

@@ -222,6 +222,18 @@ impl std::fmt::Display for TraceError {
 
 impl std::error::Error for TraceError {}
 
+/// The road's file of a trace of a run on the road (`road.json`).
+pub const ROAD_FILE: &str = "road.json";
+
+/// What `road.json` holds.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RoadRecord {
+    /// How many lanes; the car starts centred in the rightmost.
+    pub lanes: u32,
+    /// Each lane's width, m.
+    pub lane_width_m: f64,
+}
+
 /// The files a trace folder holds.
 const TRACE_FILES: [&str; 4] = [
     "commands.jsonl",
@@ -286,6 +298,11 @@ impl Trace {
             File::create(&probe).map_err(|e| error(dir, TraceErrorKind::Folder, Some(e)))?;
             let _ = std::fs::remove_file(&probe);
         }
+        // An earlier run's road is not this one's (this run writes its own, if it has one).
+        let road = dir.join(ROAD_FILE);
+        if road.is_file() {
+            std::fs::remove_file(&road).map_err(|e| error(&road, TraceErrorKind::File, Some(e)))?;
+        }
         let open = |name: &str| -> Result<BufWriter<File>, TraceError> {
             let path = dir.join(name);
             File::create(&path)
@@ -343,6 +360,14 @@ impl Trace {
         self.mcap.signal_header(columns);
         self.signals.write_all(self.line.as_bytes())?;
         self.signals.flush()
+    }
+
+    /// Writes `road.json`: the road the car drives (its lanes, what the plots draw the car's
+    /// path between). Only a run with a `[road]` writes it; [`Trace::create`] removes an
+    /// earlier run's.
+    pub fn road(&mut self, road: &RoadRecord) -> std::io::Result<()> {
+        let text = serde_json::to_string(road).map_err(std::io::Error::other)?;
+        std::fs::write(self.dir.join(ROAD_FILE), format!("{text}\n"))
     }
 
     /// Writes the plant's shape at its time to `trace.mcap` (joint states, frames).
