@@ -27,7 +27,7 @@
 
 use crate::diagnostic::Code;
 use crate::location::{r, range_named, Range};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use serde::Deserialize;
 use std::f64::consts::{PI, TAU};
 use std::sync::{Mutex, MutexGuard};
@@ -632,8 +632,7 @@ impl Disturbance {
 
 /// ISO 8608 class → G(n0), m³ (the geometric mean of the class's range).
 fn class_psd(class: &str) -> Option<f64> {
-    let k = ["A", "B", "C", "D", "E"].iter().position(|c| *c == class)?;
-    Some(16e-6 * 4f64.powi(k as i32))
+    crate::vehicle::RoadClass::from_letter(class).map(crate::vehicle::RoadClass::psd_m3)
 }
 
 /// Reads the numbers of one file, each against its range, at its place.
@@ -950,17 +949,8 @@ fn read_road(
     // Two independent tracks, 200 spatial frequencies each, log-spaced.
     let mut tracks: [Vec<(f64, f64, f64)>; 2] = Default::default();
     if let Some(g0) = g0 {
-        let (n_lo, n_hi, count) = (0.011f64, 2.83f64, 200usize);
         for track in tracks.iter_mut() {
-            for i in 0..count {
-                let f0 = n_lo * (n_hi / n_lo).powf(i as f64 / count as f64);
-                let f1 = n_lo * (n_hi / n_lo).powf((i + 1) as f64 / count as f64);
-                let nf = (f0 * f1).sqrt();
-                let psd = g0 * (nf / 0.1).powi(-2);
-                let amplitude = (2.0 * psd * (f1 - f0)).sqrt();
-                let phase = rng.random_range(0.0..TAU);
-                track.push((nf, amplitude, phase));
-            }
+            *track = crate::vehicle::road::iso8608_harmonics(g0, 200, rng);
         }
     }
     let suspension = match road.suspension.as_ref().map(|s| (s.get_ref().as_str(), s)) {

@@ -11,7 +11,7 @@
 //! road, and the car's position stays a distance along it).
 
 mod powertrain;
-mod road;
+pub(crate) mod road;
 mod spec;
 mod tyre;
 

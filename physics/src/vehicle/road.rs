@@ -107,6 +107,27 @@ impl RoadSurface {
     }
 }
 
+/// One track's ISO 8608 profile as `count` harmonics (cycles/m, amplitude m, phase rad):
+/// log-spaced bands from 0.011 to 2.83 cycles/m (wavelengths 91 m to 0.35 m), each band's
+/// amplitude √(2·G(n)·Δn) from the displacement PSD G(n) = `g0`·(n/0.1)⁻², its phase drawn
+/// from `rng`. The disturbance files' road and the car's road both draw their tracks so.
+pub(crate) fn iso8608_harmonics(g0: f64, count: usize, rng: &mut impl Rng) -> Vec<(f64, f64, f64)> {
+    let (n_lo, n_hi) = (0.011f64, 2.83f64);
+    (0..count)
+        .map(|i| {
+            let f0 = n_lo * (n_hi / n_lo).powf(i as f64 / count as f64);
+            let f1 = n_lo * (n_hi / n_lo).powf((i + 1) as f64 / count as f64);
+            let nf = (f0 * f1).sqrt();
+            let psd = g0 * (nf / 0.1).powi(-2);
+            (
+                nf,
+                (2.0 * psd * (f1 - f0)).sqrt(),
+                rng.random_range(0.0..TAU),
+            )
+        })
+        .collect()
+}
+
 /// How far a ray that missed is moved and cast again, m: parry's heightfield misses a ray
 /// that lies exactly on a line between two rows of cells (a vertical ray there takes no
 /// step to the next cell; measured: every ray down at y = −5 m, a row line, missed), and a
@@ -147,25 +168,9 @@ impl Profiles {
                 lines: vec![Vec::new(); n_lines],
             };
         };
-        let g0 = class.psd_m3();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let (n_lo, n_hi) = (0.011f64, 2.83f64);
         let lines = (0..n_lines)
-            .map(|_| {
-                (0..HARMONICS)
-                    .map(|i| {
-                        let f0 = n_lo * (n_hi / n_lo).powf(i as f64 / HARMONICS as f64);
-                        let f1 = n_lo * (n_hi / n_lo).powf((i + 1) as f64 / HARMONICS as f64);
-                        let nf = (f0 * f1).sqrt();
-                        let psd = g0 * (nf / 0.1).powi(-2);
-                        (
-                            nf,
-                            (2.0 * psd * (f1 - f0)).sqrt(),
-                            rng.random_range(0.0..TAU),
-                        )
-                    })
-                    .collect()
-            })
+            .map(|_| iso8608_harmonics(class.psd_m3(), HARMONICS, &mut rng))
             .collect();
         Profiles { lines }
     }
