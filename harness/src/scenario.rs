@@ -757,6 +757,9 @@ impl Road {
     pub const DEFAULT_LANES: u32 = 2;
     /// See [`Road::DEFAULT_LANES`].
     pub const DEFAULT_LANE_WIDTH_M: f64 = 3.5;
+    /// The most potholes and bumps a road may list: each is looked at for every point of the
+    /// road's heightfield near it.
+    pub const MAX_FEATURES: usize = 100;
 }
 
 /// The `[road]` table, each field checked where it is read; `seed` draws its roughness.
@@ -833,6 +836,18 @@ fn read_road(raw: &Spanned<RawRoad>, seed: u64) -> Result<Road, Diagnostic> {
             unknown_word("class", word, "an ISO 8608 class `A` to `E`, or `smooth`")
         })?),
     };
+    if let Some(extra) = road.feature.get(Road::MAX_FEATURES) {
+        return Err(error(
+            Code::ScenarioOutOfRange,
+            span(extra),
+            format!(
+                "more than {} `[[road.feature]]` tables, expected at most {}",
+                Road::MAX_FEATURES,
+                Road::MAX_FEATURES
+            ),
+            "a road of potholes and bumps everywhere is a rough road: give it a `class`",
+        ));
+    }
     let features = road
         .feature
         .iter()

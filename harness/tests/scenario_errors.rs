@@ -623,6 +623,15 @@ fn a_roads_surface_is_read_with_its_class_and_features_each_field_checked() {
             "{body}: {said}"
         );
     }
+    // At most 100 features: the 101st is refused where it is written.
+    let many = feature("").repeat(101);
+    let said = header(&road(&many));
+    let at = first + 5 * 100;
+    assert!(
+        said.starts_with(&format!("s.toml:{at}:1: error: "))
+            && said.contains("more than 100 `[[road.feature]]` tables, expected at most 100"),
+        "{said}"
+    );
     // A feature without its size is refused naming the field.
     let said = header(&road(&feature("").replace("size_m = 0.05\n", "")));
     assert!(said.contains("missing field `size_m`"), "{said}");

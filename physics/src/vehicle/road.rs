@@ -204,6 +204,29 @@ impl Profiles {
     }
 }
 
+/// `features`' height at (`x`, `y`), m.
+fn features_m(features: &[RoadFeature], x: f64, y: f64) -> f64 {
+    features
+        .iter()
+        .filter(|f| {
+            let (lo, hi) = if f.from_offset_m <= f.to_offset_m {
+                (f.from_offset_m, f.to_offset_m)
+            } else {
+                (f.to_offset_m, f.from_offset_m)
+            };
+            (lo..=hi).contains(&y)
+        })
+        .map(|f| {
+            let u = (x - f.at_m) / f.length_m;
+            if (0.0..=1.0).contains(&u) {
+                f.height_m * 0.5 * (1.0 - (TAU * u).cos())
+            } else {
+                0.0
+            }
+        })
+        .sum()
+}
+
 /// The surface laid in the car's world: the heightfield tiles around the car.
 pub(super) struct RoadTiles {
     surface: RoadSurface,
@@ -231,27 +254,9 @@ impl RoadTiles {
     }
 
     /// The features' height at (`x`, `y`), m.
+    #[cfg(test)]
     fn features_m(&self, x: f64, y: f64) -> f64 {
-        self.surface
-            .features
-            .iter()
-            .filter(|f| {
-                let (lo, hi) = if f.from_offset_m <= f.to_offset_m {
-                    (f.from_offset_m, f.to_offset_m)
-                } else {
-                    (f.to_offset_m, f.from_offset_m)
-                };
-                (lo..=hi).contains(&y)
-            })
-            .map(|f| {
-                let u = (x - f.at_m) / f.length_m;
-                if (0.0..=1.0).contains(&u) {
-                    f.height_m * 0.5 * (1.0 - (TAU * u).cos())
-                } else {
-                    0.0
-                }
-            })
-            .sum()
+        features_m(&self.surface.features, x, y)
     }
 
     /// The road's height at (`x`, `y`), m: the profiles interpolated across, the features
@@ -298,6 +303,15 @@ impl RoadTiles {
         let lines: Vec<Vec<f64>> = (0..self.profiles.lines.len())
             .map(|line| self.profiles.along(line, x0, CELL_ALONG_M, ncols))
             .collect();
+        // Only the features on this tile are looked at for its points.
+        let x1 = x0 + TILE_LENGTH_M;
+        let near: Vec<RoadFeature> = self
+            .surface
+            .features
+            .iter()
+            .filter(|f| f.at_m <= x1 && f.at_m + f.length_m >= x0)
+            .copied()
+            .collect();
         let mut heights = Array2::zeros(nrows, ncols);
         // Parry's heightfield is y-up with rows along its z: turned a quarter about x, its
         // y is the road's z and its z the road's −y, so row 0 is the road's left edge.
@@ -306,7 +320,7 @@ impl RoadTiles {
             let (line, w) = self.across(y);
             for (j, &x) in xs.iter().enumerate() {
                 let rough = (1.0 - w) * lines[line][j] + w * lines[line + 1][j];
-                heights[(i, j)] = (rough + self.features_m(x, y)) as Real;
+                heights[(i, j)] = (rough + features_m(&near, x, y)) as Real;
             }
         }
         let (length, width) = (TILE_LENGTH_M as Real, (ACROSS_TO_M - ACROSS_FROM_M) as Real);
