@@ -500,12 +500,8 @@ pub fn parse_scenario(path: &Path, text: &str) -> Result<Scenario, ScenarioError
         None => None,
     };
     let commands = read_commands(&file, inline, raw.stream.as_ref(), base, &system)?;
-    let road = raw
-        .road
-        .as_ref()
-        .map(|r| read_road(r, seed))
-        .transpose()
-        .map_err(here)?;
+    let road = raw.road.as_ref().map(|r| read_road(r, seed));
+    let road = road.transpose().map_err(here)?;
     let mut inputs = vec![path.to_path_buf(), cockpit_path.clone()];
     inputs.extend(robot.as_ref().map(|r| r.urdf.clone()));
     inputs.push(system_path.clone());
@@ -829,6 +825,38 @@ fn read_road(raw: &Spanned<RawRoad>, seed: u64) -> Result<Road, Diagnostic> {
             _ => return Err(unknown_word("initial_gear", word, "`N`, `1` to `5` or `R`")),
         },
     };
+    let surface = read_surface(road, lanes, lane_width_m, seed)?;
+    let vehicle = VehicleSetup {
+        initial_speed_mps,
+        slope_percent,
+        initial_gear,
+        surface,
+        ..VehicleSetup::compact_car_at_rest()
+    };
+    if let Some(why) = vehicle.engine_cannot_follow() {
+        let at = road.initial_gear.as_ref().map_or(span(raw), span);
+        return Err(error(
+            Code::ScenarioOutOfRange,
+            at,
+            format!("`initial_gear` {} at {initial_speed_mps} m/s: {why}", initial_gear.name()),
+            "give a gear whose engine speed at that speed is within the engine's range, or `initial_gear = \"N\"`",
+        ));
+    }
+    Ok(Road {
+        lanes,
+        lane_width_m,
+        vehicle,
+    })
+}
+
+/// The `[road]` table's surface: its `class` (A unless given; `smooth` the plane) and its
+/// features (at most [`Road::MAX_FEATURES`]), drawn with `seed`.
+fn read_surface(
+    road: &RawRoad,
+    lanes: u32,
+    lane_width_m: f64,
+    seed: u64,
+) -> Result<RoadSurface, Diagnostic> {
     let class = match &road.class {
         None => Some(RoadClass::A),
         Some(word) if word.get_ref() == "smooth" => None,
@@ -853,30 +881,10 @@ fn read_road(raw: &Spanned<RawRoad>, seed: u64) -> Result<Road, Diagnostic> {
         .iter()
         .map(|f| read_feature(f, lanes, lane_width_m))
         .collect::<Result<Vec<_>, _>>()?;
-    let vehicle = VehicleSetup {
-        initial_speed_mps,
-        slope_percent,
-        initial_gear,
-        surface: RoadSurface {
-            class,
-            seed,
-            features,
-        },
-        ..VehicleSetup::compact_car_at_rest()
-    };
-    if let Some(why) = vehicle.engine_cannot_follow() {
-        let at = road.initial_gear.as_ref().map_or(span(raw), span);
-        return Err(error(
-            Code::ScenarioOutOfRange,
-            at,
-            format!("`initial_gear` {} at {initial_speed_mps} m/s: {why}", initial_gear.name()),
-            "give a gear whose engine speed at that speed is within the engine's range, or `initial_gear = \"N\"`",
-        ));
-    }
-    Ok(Road {
-        lanes,
-        lane_width_m,
-        vehicle,
+    Ok(RoadSurface {
+        class,
+        seed,
+        features,
     })
 }
 
@@ -922,18 +930,20 @@ fn read_feature(
     // The lane's centre, and which half of it: the right wheels' track, the left's, or both.
     let centre = f64::from(lane - 1) * lane_width_m;
     let half = lane_width_m / 2.0;
-    let (from_offset_m, to_offset_m) = match f.across.as_ref().map(|a| a.get_ref().as_str()) {
-        None | Some("both") => (centre - half, centre + half),
-        Some("right") => (centre - half, centre),
-        Some("left") => (centre, centre + half),
-        Some(_) => {
-            let word = f.across.as_ref().unwrap_or(&f.kind);
-            return Err(unknown_word(
-                "feature.across",
-                word,
-                "`right`, `left` or `both`",
-            ));
-        }
+    let (from_offset_m, to_offset_m) = match &f.across {
+        None => (centre - half, centre + half),
+        Some(word) => match word.get_ref().as_str() {
+            "both" => (centre - half, centre + half),
+            "right" => (centre - half, centre),
+            "left" => (centre, centre + half),
+            _ => {
+                return Err(unknown_word(
+                    "feature.across",
+                    word,
+                    "`right`, `left` or `both`",
+                ))
+            }
+        },
     };
     Ok(RoadFeature {
         at_m,

@@ -612,21 +612,7 @@ impl<'b> Executor<'b> {
                         .map(|&t| self.bindings.get(t))
                         .collect();
                     self.work.modules_started += 1;
-                    let unit = &self.plan.units()[u];
-                    let mut wheel_goal = (unit.control == Control::Wheel).then(|| WheelGoal {
-                        angle_rad: self.plan.ticks()[unit.tick]
-                            .model_after
-                            .wheel_angle_deg()
-                            .to_radians(),
-                        duration_s: None,
-                    });
-                    if let Some(model) = wheel_goal {
-                        if let Some(guided) = self.lane_goal(u, &*plant, now) {
-                            let offset_rad = guided.angle_rad - model.angle_rad;
-                            self.guided.push((u, offset_rad.to_degrees()));
-                            wheel_goal = Some(guided);
-                        }
-                    }
+                    let wheel_goal = self.wheel_goal(u, &*plant, now);
                     match Module::start(&bound, plant, &self.grips, wheel_goal) {
                         Ok(module) => {
                             self.states[u] = State::Running {
@@ -670,9 +656,7 @@ impl<'b> Executor<'b> {
                         self.n_done += 1;
                         finished_any = true;
                         if self.plan.units()[u].control == Control::Wheel {
-                            let guided = self.guided.iter().position(|&(g, _)| g == u);
-                            self.wheel_offset_deg =
-                                guided.map_or(0.0, |i| self.guided.swap_remove(i).1);
+                            self.wheel_finished(u);
                         }
                         if compares(&self.plan, &self.states, from, u, &self.config) {
                             let checks = check(
@@ -728,6 +712,36 @@ impl<'b> Executor<'b> {
         self.advance(plant, now)
     }
 
+    /// Where wheel unit `u`, starting `now`, takes the wheel: the model's angle after its
+    /// tick, or a lane change's guided one (its offset from the model's kept until the unit
+    /// finishes); `None` for a unit of another control.
+    fn wheel_goal(&mut self, u: usize, plant: &dyn Plant, now: f64) -> Option<WheelGoal> {
+        let unit = &self.plan.units()[u];
+        if unit.control != Control::Wheel {
+            return None;
+        }
+        let model_rad = self.plan.ticks()[unit.tick]
+            .model_after
+            .wheel_angle_deg()
+            .to_radians();
+        let Some(guided) = self.lane_goal(u, plant, now) else {
+            return Some(WheelGoal {
+                angle_rad: model_rad,
+                duration_s: None,
+            });
+        };
+        self.guided
+            .push((u, (guided.angle_rad - model_rad).to_degrees()));
+        Some(guided)
+    }
+
+    /// Wheel unit `u` has finished: the wheel is meant to be where its goal was (the model's
+    /// angle plus its guidance, if it was guided).
+    fn wheel_finished(&mut self, u: usize) {
+        let guided = self.guided.iter().position(|&(g, _)| g == u);
+        self.wheel_offset_deg = guided.map_or(0.0, |i| self.guided.swap_remove(i).1);
+    }
+
     /// Where a lane change's turn `u` starting `now` should take the wheel and in what time,
     /// on a plant that senses a car ([`LaneGuide`]); `None` (the model's angle, the binding's
     /// time) for a turn of any other task, without a car, and for the lane change's last
@@ -760,11 +774,10 @@ impl<'b> Executor<'b> {
             _ => {
                 let planned_s: f64 = turns.iter().map(|(_, d)| d).sum();
                 // As far as the grammar's own S-curve turns the wheel, and no further.
-                let max_wheel_rad = self
-                    .plan
-                    .ticks()
+                // (The task's ticks are those of its units, contiguous like them.)
+                let ticks = units[first].tick..=units[last].tick;
+                let max_wheel_rad = self.plan.ticks()[ticks]
                     .iter()
-                    .filter(|tick| tick.task == task)
                     .map(|tick| tick.model_after.wheel_angle_deg().abs())
                     .fold(0.0, f64::max)
                     .to_radians();

@@ -77,13 +77,15 @@ impl Following {
             .last_rpm
             .map_or(0.0, |last| (car.engine_rpm - last) / dt_s);
         self.last_rpm = Some(car.engine_rpm);
-        // Only a falling speed is looked ahead on: a rising one waits for itself.
+        // Only a falling speed is looked ahead on (a rising one waits for itself), and a
+        // running engine is never looked ahead to 0 rpm, which `release_pace` reads as a
+        // stall (nothing to wait for). `release_pace` rises with the speed, so the pace ahead
+        // is never above the pace now.
         let ahead = car.engine_rpm + rate.min(0.0) * CLUTCH_LOOKAHEAD_S;
         let pace = release_pace(&CarReading {
             engine_rpm: ahead.max(f64::MIN_POSITIVE).min(car.engine_rpm),
             ..*car
-        })
-        .min(release_pace(car));
+        });
         let engaging = car.clutch_engaged_travel..=car.clutch_bite_travel + BITE_APPROACH_TRAVEL;
         if engaging.contains(&travel) {
             pace.min(SLIPPING_PACE)

@@ -7,8 +7,9 @@
 //! frame, is the caller's job.
 //!
 //! Axes follow ISO 8855: x forward, y left, z up. The road is the plane z = 0 in its own frame,
-//! with +x along it. A slope turns gravity rather than the road (the same loads on a straight
-//! road, and the car's position stays a distance along it).
+//! with +x along it, plus its roughness and features ([`RoadSurface`], laid as heightfields by
+//! `road.rs`). A slope turns gravity rather than the road (the same loads on a straight road,
+//! and the car's position stays a distance along it).
 
 mod powertrain;
 pub(crate) mod road;
@@ -284,6 +285,25 @@ const ROAD_LENGTH_M: f32 = 20_000.0;
 /// Its half-width, m: wide enough for a steady circle of 0.3 g at 100 km/h (R = 262 m).
 const ROAD_HALF_WIDTH_M: f32 = 1_000.0;
 
+/// Lays `surface` in `world`: a smooth road is one cuboid's top along the whole road; a rough
+/// one is heightfield tiles laid around the car as it goes, the first ones under it now.
+fn lay_road(world: &mut PhysicsWorld, surface: &RoadSurface) -> Option<road::RoadTiles> {
+    if surface.is_smooth() {
+        let half = ROAD_LENGTH_M / 2.0;
+        world.insert_collider(
+            ColliderBuilder::cuboid(half, ROAD_HALF_WIDTH_M, 1.0)
+                .translation(Vector::new(half - 100.0, 0.0, -1.0))
+                .build(),
+            None,
+        );
+        None
+    } else {
+        let mut tiles = road::RoadTiles::new(surface);
+        tiles.follow(world, 0.0);
+        Some(tiles)
+    }
+}
+
 impl Vehicle {
     /// The car at rest on a smooth road of `slope_percent` (uphill ahead positive), its
     /// engine idling, stepping `dt` seconds at a time.
@@ -309,20 +329,7 @@ impl Vehicle {
         let angle = (slope / 100.0).atan();
         world.gravity = Vector::new((-G * angle.sin()) as Real, 0.0, (-G * angle.cos()) as Real);
         world.integration_parameters.dt = dt as Real;
-        let road = if surface.is_smooth() {
-            let half = ROAD_LENGTH_M / 2.0;
-            world.insert_collider(
-                ColliderBuilder::cuboid(half, ROAD_HALF_WIDTH_M, 1.0)
-                    .translation(Vector::new(half - 100.0, 0.0, -1.0))
-                    .build(),
-                None,
-            );
-            None
-        } else {
-            let mut tiles = road::RoadTiles::new(surface);
-            tiles.follow(&mut world, 0.0);
-            Some(tiles)
-        };
+        let road = lay_road(&mut world, surface);
         let c = &spec.chassis;
         let t = &spec.tyre;
         let a = c.cg_behind_front_axle_m;
@@ -420,6 +427,16 @@ impl Vehicle {
         vehicle
     }
 
+    /// A rough road's tiles laid around `x` (a smooth road is there already). New tiles go
+    /// into the broad phase before a ray is cast at them.
+    fn follow_road(&mut self, x: f64) {
+        if let Some(road) = &mut self.road {
+            if road.follow(&mut self.world, x) {
+                self.world.detect_collisions(&(), &());
+            }
+        }
+    }
+
     /// The car's figures.
     pub fn spec(&self) -> &VehicleSpec {
         &self.spec
@@ -470,12 +487,7 @@ impl Vehicle {
                 body.center_of_mass(),
             )
         };
-        if let Some(road) = &mut self.road {
-            // New tiles go into the broad phase before a ray is cast at them.
-            if road.follow(&mut self.world, pose.translation.x as f64) {
-                self.world.detect_collisions(&(), &());
-            }
-        }
+        self.follow_road(pose.translation.x as f64);
         let up = pose.rotation * Vector::Z;
         let mut forces: [(Vector, Vector); 4] = [(Vector::ZERO, Vector::ZERO); 4];
         let mut aligning = 0.0;
